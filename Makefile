@@ -1,0 +1,35 @@
+# orient-cell: `make demo` and `make test` do the whole set-up from a fresh clone.
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+
+.PHONY: venv test lint demo bench clean
+
+venv: $(STAMP)
+
+$(STAMP): pyproject.toml
+	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip==26.3
+	$(BIN)/python -m pip install --quiet -e '.[test]'
+	@touch $(STAMP)
+
+lint: $(STAMP)
+	$(BIN)/ruff check .
+	$(BIN)/ruff format --check .
+	$(BIN)/mypy orient_planner_pkg/core orient_msgs_json
+
+test: lint
+	$(BIN)/python -m pytest -q
+
+demo: $(STAMP)
+	$(BIN)/python -m orient_planner_pkg.tools.demo
+
+bench: $(STAMP)
+	$(BIN)/python bench/planner.py
+	$(BIN)/python bench/service.py
+	$(BIN)/python bench/cell.py
+	$(BIN)/python bench/recorder.py
+
+clean:
+	rm -rf $(VENV) build *.egg-info
