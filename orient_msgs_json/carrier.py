@@ -1,0 +1,81 @@
+"""Documents in and out of ROS messages: ``std_msgs/msg/String`` on topics and the service
+carrier ``diagnostic_msgs/srv/AddDiagnostics`` (request JSON in ``load_namespace``; ``success``
+and the response JSON in ``message``). No node parses JSON by hand; they all come through here.
+
+Every reader raises :class:`~orient_msgs_json.errors.ContractError` subclasses; a carrier response
+with ``success=false`` raises :class:`~orient_msgs_json.errors.RemoteError` carrying the remote
+ErrorResponse's code, message and field.
+"""
+
+from __future__ import annotations
+
+from typing import Any, TypeVar, overload
+
+from diagnostic_msgs.srv import AddDiagnostics  # type: ignore[import-untyped]
+from std_msgs.msg import String  # type: ignore[import-untyped]
+
+from ._document import Document
+from .errors import InvalidDocumentError
+from .planning import ErrorResponse
+from .schema import parse_json
+
+D = TypeVar("D", bound=Document)
+
+CarrierRequest = AddDiagnostics.Request
+CarrierResponse = AddDiagnostics.Response
+SERVICE_TYPE = AddDiagnostics
+
+
+def to_string_msg(doc: Document) -> Any:
+    """A ``std_msgs/msg/String`` holding ``doc`` as validated JSON."""
+    return String(data=doc.to_json())
+
+
+def from_string_msg(msg: Any, cls: type[D], *, max_bytes: int | None = None) -> D:
+    """Parse and validate the JSON in a ``std_msgs/msg/String`` as a ``cls`` document."""
+    return cls.from_json(msg.data, max_bytes=max_bytes)
+
+
+def request_to_carrier(doc: Document) -> Any:
+    """An ``AddDiagnostics.Request`` carrying ``doc`` in ``load_namespace``."""
+    return AddDiagnostics.Request(load_namespace=doc.to_json())
+
+
+def carrier_request_to(cls: type[D], req: Any, *, max_bytes: int | None = None) -> D:
+    """Parse and validate the request JSON in ``req.load_namespace`` as a ``cls`` document.
+
+    Raises DocumentTooLargeError (longer than ``max_bytes``), InvalidJsonError,
+    NonFiniteNumberError or InvalidDocumentError.
+    """
+    return cls.from_json(req.load_namespace, max_bytes=max_bytes)
+
+
+def fill_carrier_response(resp: Any, doc: Document, success: bool | None = None) -> Any:
+    """Put ``doc`` into an ``AddDiagnostics.Response`` and return it.
+
+    ``success`` defaults to ``False`` for an :class:`ErrorResponse` and ``True`` otherwise.
+    """
+    resp.success = not isinstance(doc, ErrorResponse) if success is None else success
+    resp.message = doc.to_json()
+    return resp
+
+
+@overload
+def carrier_response_to(resp: Any, cls: type[D]) -> D: ...
+@overload
+def carrier_response_to(resp: Any, cls: None = None) -> dict[str, Any]: ...
+def carrier_response_to(resp: Any, cls: type[D] | None = None) -> D | dict[str, Any]:
+    """Read an ``AddDiagnostics.Response``.
+
+    With ``success=true``: the ``cls`` document (or, with ``cls=None``, the parsed JSON object).
+    With ``success=false``: raises :class:`RemoteError` from the ErrorResponse it carries.
+    A malformed response raises InvalidJsonError/InvalidDocumentError.
+    """
+    if not resp.success:
+        raise ErrorResponse.from_json(resp.message).to_exception()
+    if cls is None:
+        data = parse_json(resp.message)
+        if not isinstance(data, dict):
+            raise InvalidDocumentError("expected a JSON object", pointer="")
+        return data
+    return cls.from_json(resp.message)

@@ -1,0 +1,78 @@
+"""The part document: a planar outline in the part frame, lengths in its own units."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any, Literal, cast
+
+from .schema import load_document
+
+Units = Literal["mm", "cm", "m", "in"]
+Point = tuple[float, float]
+
+METRES_PER_UNIT: Mapping[str, float] = {"mm": 1e-3, "cm": 1e-2, "m": 1.0, "in": 0.0254}
+
+
+def _point(p: Sequence[float]) -> Point:
+    return (float(p[0]), float(p[1]))
+
+
+@dataclass(frozen=True)
+class Part:
+    """A part: outline ``vertices`` and optional ``center_of_mass`` in ``units``, part frame.
+
+    Not a top-level document (no ``schema_version``); embedded in PlanRequest, ExecuteRequest and
+    SimResetRequest, and the format of part files. Geometry is checked by the planner, not here.
+    """
+
+    vertices: tuple[Point, ...]
+    units: Units = "mm"
+    center_of_mass: Point | None = None
+    name: str | None = None
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> Part:
+        """Validate against ``part.schema.json``; raises ContractError subclasses."""
+        return cls._from_valid(load_document(data, "part"))
+
+    @classmethod
+    def from_json(cls, source: str | bytes | Mapping[str, Any]) -> Part:
+        """Parse and validate a part file's text; raises ContractError subclasses."""
+        return cls._from_valid(load_document(source, "part"))
+
+    @classmethod
+    def _from_valid(cls, data: Mapping[str, Any]) -> Part:
+        com = data.get("center_of_mass")
+        return cls(
+            vertices=tuple(_point(p) for p in data["vertices"]),
+            units=cast(Units, data.get("units", "mm")),
+            center_of_mass=None if com is None else _point(com),
+            name=data.get("name"),
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict; optional fields left out when unset."""
+        out: dict[str, Any] = {"vertices": [list(p) for p in self.vertices], "units": self.units}
+        if self.center_of_mass is not None:
+            out["center_of_mass"] = list(self.center_of_mass)
+        if self.name is not None:
+            out["name"] = self.name
+        return out
+
+    @property
+    def metres_per_unit(self) -> float:
+        """Scale from ``units`` to metres."""
+        return METRES_PER_UNIT[self.units]
+
+    def vertices_m(self) -> tuple[Point, ...]:
+        """The outline in metres (part frame)."""
+        k = self.metres_per_unit
+        return tuple((x * k, y * k) for x, y in self.vertices)
+
+    def center_of_mass_m(self) -> Point | None:
+        """The given centre of mass in metres, or None if not given."""
+        if self.center_of_mass is None:
+            return None
+        k = self.metres_per_unit
+        return (self.center_of_mass[0] * k, self.center_of_mass[1] * k)

@@ -1,0 +1,188 @@
+"""Loading the packaged JSON Schemas and validating documents against them.
+
+The schemas in ``orient_msgs_json/schemas/*.schema.json`` are the single source of truth; this
+module only reads them. Everything here raises :class:`~orient_msgs_json.errors.ContractError`
+subclasses, never ``jsonschema`` errors.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Iterator, Mapping
+from functools import cache
+from importlib import resources
+from typing import Any
+
+import jsonschema
+import jsonschema.exceptions
+from referencing import Registry, Resource
+from referencing.jsonschema import DRAFT202012
+
+from .errors import (
+    ContractError,
+    DocumentTooLargeError,
+    InvalidDocumentError,
+    InvalidJsonError,
+    NonFiniteNumberError,
+)
+
+SCHEMA_VERSION = 1
+SCHEMA_NAMES = (
+    "part",
+    "plan_request",
+    "plan_response",
+    "error_response",
+    "execute_request",
+    "execute_result",
+    "execution_status",
+    "gripper_command",
+    "gripper_state",
+    "sim_reset_request",
+    "sim_reset_result",
+)
+
+
+def schema_text(name: str) -> str:
+    """Return the text of the packaged schema ``name`` (e.g. ``"plan_request"``)."""
+    if name not in SCHEMA_NAMES:
+        raise KeyError(name)
+    return resources.files(__package__).joinpath("schemas", f"{name}.schema.json").read_text()
+
+
+@cache
+def load_schema(name: str) -> dict[str, Any]:
+    """Return the packaged schema ``name`` as a dict (cached; do not mutate)."""
+    schema: dict[str, Any] = json.loads(schema_text(name))
+    return schema
+
+
+@cache
+def _registry() -> Registry[Any]:
+    resources_ = [
+        (load_schema(n)["$id"], Resource.from_contents(load_schema(n), DRAFT202012))
+        for n in SCHEMA_NAMES
+    ]
+    return Registry().with_resources(resources_)
+
+
+@cache
+def _validator(name: str) -> jsonschema.Draft202012Validator:
+    return jsonschema.Draft202012Validator(load_schema(name), registry=_registry())
+
+
+def _escape(token: object) -> str:
+    return str(token).replace("~", "~0").replace("/", "~1")
+
+
+def pointer_of(path: Iterator[object] | Any) -> str:
+    """JSON pointer (RFC 6901) of a path of keys and indices; ``""`` is the whole document."""
+    return "".join("/" + _escape(p) for p in path)
+
+
+def _describe(error: jsonschema.exceptions.ValidationError) -> tuple[str, str]:
+    """Pointer and message for one schema error, naming the field itself where possible."""
+    base = pointer_of(error.absolute_path)
+    instance = error.instance
+    schema: Any = error.schema
+    value: Any = error.validator_value
+    if not isinstance(schema, Mapping):
+        return base, "is not allowed here"
+    if error.validator == "required" and isinstance(instance, Mapping):
+        missing = [k for k in value if k not in instance]
+        if missing:
+            return f"{base}/{_escape(missing[0])}", "is required but missing"
+    if error.validator == "additionalProperties" and isinstance(instance, Mapping):
+        allowed = set(schema.get("properties", {}))
+        extra = sorted(k for k in instance if k not in allowed)
+        if extra:
+            return f"{base}/{_escape(extra[0])}", "is not a known field"
+    if error.validator == "not" and value == {}:
+        return base, "is not allowed here"
+    alternatives: Any = schema.get("oneOf")
+    if (
+        error.validator == "oneOf"
+        and isinstance(alternatives, list)
+        and all(isinstance(a, Mapping) and set(a) == {"required"} for a in alternatives)
+    ):
+        names = " and ".join(str(a["required"][0]) for a in alternatives)
+        return base, f"needs exactly one of: {names}"
+    return base, error.message
+
+
+def check_finite(value: Any, path: tuple[object, ...] = ()) -> None:
+    """Raise :class:`NonFiniteNumberError` at the first NaN or infinite float in ``value``."""
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            raise NonFiniteNumberError(
+                f"{value!r} is not a finite number", pointer=pointer_of(path)
+            )
+    elif isinstance(value, Mapping):
+        for k, v in value.items():
+            check_finite(v, (*path, k))
+    elif isinstance(value, list | tuple):
+        for i, v in enumerate(value):
+            check_finite(v, (*path, i))
+
+
+def validate(doc: Any, name: str) -> None:
+    """Validate ``doc`` against schema ``name``.
+
+    Raises :class:`NonFiniteNumberError` for NaN/infinite numbers and
+    :class:`InvalidDocumentError` (with the pointer of the offending field) otherwise.
+    """
+    check_finite(doc)
+    error = jsonschema.exceptions.best_match(_validator(name).iter_errors(doc))
+    if error is not None:
+        pointer, message = _describe(error)
+        raise InvalidDocumentError(message, pointer=pointer)
+
+
+def parse_json(source: str | bytes | bytearray, *, max_bytes: int | None = None) -> Any:
+    """Parse JSON text strictly.
+
+    Raises :class:`DocumentTooLargeError` if the UTF-8 text is longer than ``max_bytes``,
+    :class:`InvalidJsonError` for empty or malformed text, and :class:`NonFiniteNumberError`
+    for ``NaN``/``Infinity`` or numbers too large for a double.
+    """
+    raw = source.encode("utf-8", "surrogatepass") if isinstance(source, str) else bytes(source)
+    if max_bytes is not None and len(raw) > max_bytes:
+        raise DocumentTooLargeError(f"document is {len(raw)} bytes, at most {max_bytes} accepted")
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as err:
+        raise InvalidJsonError(f"text is not UTF-8: {err}") from err
+    if not text.strip():
+        raise InvalidJsonError("empty text is not a JSON document")
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as err:
+        raise InvalidJsonError(
+            f"not JSON: {err.msg} at line {err.lineno} column {err.colno}"
+        ) from err
+    except RecursionError as err:
+        raise InvalidJsonError("JSON nested too deeply") from err
+
+
+def load_document(
+    source: str | bytes | bytearray | Mapping[str, Any], name: str, *, max_bytes: int | None = None
+) -> dict[str, Any]:
+    """Parse (if text) and validate a document against schema ``name``; return it as a dict.
+
+    Raises :class:`ContractError` subclasses (see :func:`parse_json` and :func:`validate`); a
+    JSON value that is not an object is an :class:`InvalidDocumentError` at pointer ``""``.
+    """
+    data = source if isinstance(source, Mapping) else parse_json(source, max_bytes=max_bytes)
+    if not isinstance(data, Mapping):
+        raise InvalidDocumentError(f"expected a JSON object, got {type(data).__name__}", pointer="")
+    validate(data, name)
+    return dict(data)
+
+
+def dump_json(doc: Mapping[str, Any]) -> str:
+    """Serialize compactly; NaN/infinite values raise :class:`NonFiniteNumberError`."""
+    try:
+        return json.dumps(doc, allow_nan=False, separators=(",", ":"), ensure_ascii=False)
+    except ValueError as err:
+        check_finite(doc)
+        raise ContractError(str(err)) from err

@@ -1,0 +1,148 @@
+"""The planner's result: a plan and everything needed to execute, check and draw it.
+
+Angles are radians; jaw angles and final orientations in the world frame, s-intervals and stable
+orientations in the relative frame ψ = φ − α (CONVENTIONS.md). Lengths are in the part's unit.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from .errors import InvalidShapeError
+from .transfer import Action
+
+
+@dataclass(frozen=True)
+class Step:
+    """One gripper action: its world jaw angle and the margin the part may be off before it."""
+
+    jaw_angle: float
+    margin: float | None
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "jaw_angle": self.jaw_angle,
+            "jaw_angle_deg": math.degrees(self.jaw_angle),
+            "margin": self.margin,
+            "margin_deg": None if self.margin is None else math.degrees(self.margin),
+        }
+
+
+@dataclass(frozen=True)
+class SIntervalReport:
+    """An s-interval ``[start, end)`` and its image ``[image_start, image_end]`` (radians)."""
+
+    start: float
+    end: float
+    image_start: float
+    image_end: float
+
+    def to_dict(self) -> dict[str, float]:
+        return {
+            "start": self.start,
+            "end": self.end,
+            "image_start": self.image_start,
+            "image_end": self.image_end,
+        }
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A shortest orienting plan.
+
+    Attributes:
+        action: the gripper action every step uses.
+        steps: in execution order; the first jaw angle is 0 and has no margin.
+        final_orientations: world yaws in ``[0, 2π)`` the part ends at, ``2π / period`` of them.
+        period: smallest period ``T`` of the transfer function (radians).
+        symmetry_order: ``2π / T``.
+        stable_orientations: relative orientations in ``[0, 2π)`` a part rests at after one
+            action.
+        hull: counter-clockwise convex hull in the part frame (part length unit).
+        center_of_mass: in the part frame (part length unit).
+        s_intervals: the planner's chain ``Θ_1 … Θ_k`` (relative frame, lifted radians).
+        verified: whether the independent check ran and passed.
+        planning_time_ms: wall time of ``plan()``.
+    """
+
+    action: Action
+    steps: tuple[Step, ...]
+    final_orientations: tuple[float, ...]
+    period: float
+    symmetry_order: int
+    stable_orientations: tuple[float, ...]
+    hull: tuple[tuple[float, float], ...]
+    center_of_mass: tuple[float, float]
+    s_intervals: tuple[SIntervalReport, ...]
+    verified: bool
+    planning_time_ms: float
+
+    @property
+    def jaw_angles(self) -> tuple[float, ...]:
+        """World jaw angles in execution order (radians)."""
+        return tuple(step.jaw_angle for step in self.steps)
+
+    @property
+    def margins(self) -> tuple[float | None, ...]:
+        return tuple(step.margin for step in self.steps)
+
+    def __len__(self) -> int:
+        return len(self.steps)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The plan as a JSON-ready document (floats, lists, strings; see the README)."""
+        return {
+            "action": self.action.value,
+            "plan_length": len(self.steps),
+            "steps": [step.to_dict() for step in self.steps],
+            "final_orientations": list(self.final_orientations),
+            "final_orientations_deg": [math.degrees(a) for a in self.final_orientations],
+            "period": self.period,
+            "symmetry_order": self.symmetry_order,
+            "stable_orientations": list(self.stable_orientations),
+            "hull": [list(p) for p in self.hull],
+            "center_of_mass": list(self.center_of_mass),
+            "s_intervals": [iv.to_dict() for iv in self.s_intervals],
+            "verified": self.verified,
+            "planning_time_ms": self.planning_time_ms,
+        }
+
+    @classmethod
+    def from_dict(cls, doc: dict[str, Any]) -> Plan:
+        """Rebuild a plan from :meth:`to_dict` output (extra keys are ignored).
+
+        Raises:
+            InvalidShapeError: a required key is missing or has the wrong type.
+        """
+        try:
+            return cls(
+                action=Action.parse(doc["action"]),
+                steps=tuple(
+                    Step(
+                        float(s["jaw_angle"]),
+                        None if s.get("margin") is None else float(s["margin"]),
+                    )
+                    for s in doc["steps"]
+                ),
+                final_orientations=tuple(float(a) for a in doc["final_orientations"]),
+                period=float(doc["period"]),
+                symmetry_order=int(doc["symmetry_order"]),
+                stable_orientations=tuple(float(a) for a in doc["stable_orientations"]),
+                hull=tuple((float(p[0]), float(p[1])) for p in doc["hull"]),
+                center_of_mass=(float(doc["center_of_mass"][0]), float(doc["center_of_mass"][1])),
+                s_intervals=tuple(
+                    SIntervalReport(
+                        float(iv["start"]),
+                        float(iv["end"]),
+                        float(iv["image_start"]),
+                        float(iv["image_end"]),
+                    )
+                    for iv in doc["s_intervals"]
+                ),
+                verified=bool(doc["verified"]),
+                planning_time_ms=float(doc["planning_time_ms"]),
+            )
+        except (KeyError, TypeError, ValueError, IndexError) as err:
+            raise InvalidShapeError(f"not a plan document: {err}", field="plan") from err

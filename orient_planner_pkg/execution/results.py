@@ -1,0 +1,74 @@
+"""Value types an execution reports: progress updates and the final outcome."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import Enum
+
+
+class FailureReason(str, Enum):
+    """Why an execution stopped early (ExecuteResult.reason)."""
+
+    TIMEOUT = "timeout"
+    FAULT = "fault"
+    CANCELLED = "cancelled"
+    PLANNER_ERROR = "planner_error"
+
+
+class Phase(str, Enum):
+    """ExecutionStatus.phase values the executor publishes."""
+
+    PLANNING = "planning"
+    STARTING = "starting"
+    ROTATING = "rotating"
+    CLOSING = "closing"
+    OPENING = "opening"
+    PUSHING = "pushing"
+    RETRACTING = "retracting"
+    DONE = "done"
+    FAILED = "failed"
+    CANCELLED = "cancelled"
+
+
+OP_PHASE: dict[str, Phase] = {
+    "close": Phase.CLOSING,
+    "open": Phase.OPENING,
+    "push": Phase.PUSHING,
+    "retract": Phase.RETRACTING,
+}
+
+
+@dataclass(frozen=True)
+class StatusUpdate:
+    """Progress: working on ``step`` (1-based; 0 before the first) of ``of`` steps.
+
+    ``jaw_angle`` is the step's commanded angle (rad, world) or None; ``error`` names a failure.
+    """
+
+    step: int
+    of: int
+    phase: Phase
+    jaw_angle: float | None = None
+    error: str | None = None
+
+
+@dataclass(frozen=True)
+class ExecutionOutcome:
+    """How an execution ended.
+
+    ``failed_step`` is 1-based (None when ``ok`` or when no step was reached, e.g. planning
+    failed); ``steps_done`` counts completed steps; ``wall_s`` is the wall time in seconds.
+    """
+
+    ok: bool
+    steps_done: int
+    wall_s: float
+    failed_step: int | None = None
+    reason: FailureReason | None = None
+    message: str = ""
+
+    @staticmethod
+    def failure_message(step: int | None, reason: FailureReason, detail: str) -> str:
+        """``"failed at step k: reason (detail)"``, the wording the issue asks for."""
+        where = f"failed at step {step}" if step is not None else "failed"
+        return f"{where}: {reason.value} ({detail})" if detail else f"{where}: {reason.value}"

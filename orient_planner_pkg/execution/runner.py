@@ -1,0 +1,262 @@
+"""The run loop: drive a :class:`GripperPort` through a plan's steps, one command at a time.
+
+For every step: command the jaw angle and wait until the state shows it reached, then send
+each op with a fresh ``seq`` and wait until the state reports that seq completed in the op's
+done phase. Each wait is bounded (rotation: ``rotate_timeout``; ops: ``command_timeout``).
+A fault the gripper reports ends the run; a cancel request is honoured between commands (the
+command in flight is allowed to finish, so the gripper is left in a known phase).
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import NoReturn
+
+from orient_planner_pkg.execution.port import GripperOrder, GripperPort
+from orient_planner_pkg.execution.results import (
+    OP_PHASE,
+    ExecutionOutcome,
+    FailureReason,
+    Phase,
+    StatusUpdate,
+)
+from orient_planner_pkg.execution.sequence import DONE_PHASE, Op, Step
+from orient_planner_pkg.execution.tracker import GripperSnapshot, TrackedState, angle_distance
+
+#: phases in which the jaws are open and the gripper may rotate
+READY_PHASES = frozenset({"idle", "open"})
+#: how often (s) an unacknowledged jaw angle command is published again
+REPUBLISH_PERIOD_S = 0.5
+
+
+@dataclass(frozen=True)
+class ExecutionSettings:
+    """Timeouts in s, ``angle_tolerance`` in rad, ``push_distance`` in m (None: gripper default)."""
+
+    command_timeout: float = 5.0
+    rotate_timeout: float = 5.0
+    angle_tolerance: float = 0.005
+    push_distance: float | None = None
+
+
+class CancelToken:
+    """A cancel request for the execution in progress (thread-safe)."""
+
+    def __init__(self) -> None:
+        self._event = threading.Event()
+
+    def cancel(self) -> None:
+        """Ask the run loop to stop before its next command."""
+        self._event.set()
+
+    def reset(self) -> None:
+        """Clear an old request (done when a new execution starts)."""
+        self._event.clear()
+
+    @property
+    def requested(self) -> bool:
+        """True once :meth:`cancel` was called and not reset."""
+        return self._event.is_set()
+
+
+class SeqCounter:
+    """Issues GripperCommand seq numbers, always above anything the gripper has completed."""
+
+    def __init__(self) -> None:
+        self._last = 0
+        self._lock = threading.Lock()
+
+    def next(self, gripper_seq: int) -> int:
+        """A seq greater than both the last one issued and the gripper's last completed one."""
+        with self._lock:
+            self._last = max(self._last, gripper_seq) + 1
+            return self._last
+
+
+class _Stop(Exception):
+    """Internal: ends the run loop with a failure."""
+
+    def __init__(self, reason: FailureReason, detail: str) -> None:
+        super().__init__(detail)
+        self.reason = reason
+        self.detail = detail
+
+
+def _fault_signature(state: TrackedState | None) -> tuple[int, str | None] | None:
+    if state is None or state.snapshot.phase != "fault":
+        return None
+    return (state.snapshot.seq, state.snapshot.fault)
+
+
+def _describe(snapshot: GripperSnapshot | None) -> str:
+    if snapshot is None:
+        return "no gripper state received"
+    text = f"gripper phase {snapshot.phase!r}, seq {snapshot.seq}"
+    return f"{text}, fault {snapshot.fault!r}" if snapshot.fault else text
+
+
+class PlanRunner:
+    """Executes steps on one gripper; one :meth:`run` at a time (the node enforces it)."""
+
+    def __init__(
+        self,
+        port: GripperPort,
+        seq: SeqCounter | None = None,
+        clock: Callable[[], float] = time.monotonic,
+    ) -> None:
+        self._port = port
+        self._seq = seq or SeqCounter()
+        self._clock = clock
+
+    def run(
+        self,
+        steps: Sequence[Step],
+        settings: ExecutionSettings,
+        cancel: CancelToken,
+        on_status: Callable[[StatusUpdate], None] = lambda _u: None,
+    ) -> ExecutionOutcome:
+        """Execute ``steps`` first to last; never raises for gripper trouble, reports it.
+
+        Returns an :class:`ExecutionOutcome`: ok, or the 1-based step that failed with the
+        reason (timeout, fault, cancelled).
+        """
+        start = self._clock()
+        of = len(steps)
+        done = 0
+        current = 1
+        try:
+            on_status(StatusUpdate(0, of, Phase.STARTING))
+            self._prepare(settings, cancel)
+            for step in steps:
+                current = step.index
+                self._check_cancel(cancel)
+                on_status(StatusUpdate(step.index, of, Phase.ROTATING, step.jaw_angle))
+                self._rotate(step.jaw_angle, settings)
+                for op in step.ops:
+                    self._check_cancel(cancel)
+                    on_status(StatusUpdate(step.index, of, OP_PHASE[op], step.jaw_angle))
+                    self._do(op, settings)
+                done += 1
+        except _Stop as stop:
+            message = ExecutionOutcome.failure_message(current, stop.reason, stop.detail)
+            phase = Phase.CANCELLED if stop.reason is FailureReason.CANCELLED else Phase.FAILED
+            on_status(StatusUpdate(current, of, phase, None, message))
+            return ExecutionOutcome(
+                ok=False,
+                steps_done=done,
+                wall_s=self._clock() - start,
+                failed_step=current,
+                reason=stop.reason,
+                message=message,
+            )
+        on_status(StatusUpdate(of, of, Phase.DONE))
+        return ExecutionOutcome(
+            ok=True, steps_done=done, wall_s=self._clock() - start, message="done"
+        )
+
+    # -- commands ---------------------------------------------------------------------------
+
+    @staticmethod
+    def _check_cancel(cancel: CancelToken) -> None:
+        if cancel.requested:
+            raise _Stop(FailureReason.CANCELLED, "cancel requested")
+
+    def _prepare(self, settings: ExecutionSettings, cancel: CancelToken) -> None:
+        """Wait for a gripper state; open the jaws first if they are not open."""
+        first = self._port.wait_for(lambda _s: True, settings.command_timeout)
+        if first.timed_out or first.state is None:
+            raise _Stop(
+                FailureReason.TIMEOUT,
+                f"no gripper state on /gripper/state within {settings.command_timeout:g} s",
+            )
+        if first.state.snapshot.phase not in READY_PHASES:
+            self._check_cancel(cancel)
+            self._do("open", settings)
+
+    def _rotate(self, angle: float, settings: ExecutionSettings) -> None:
+        tol = settings.angle_tolerance
+        stale_fault = _fault_signature(self._port.latest)
+
+        def reached(state: TrackedState) -> bool:
+            s = state.snapshot
+            return (
+                s.phase in READY_PHASES
+                and angle_distance(s.jaw_angle_target, angle) <= tol
+                and angle_distance(s.jaw_angle, angle) <= tol
+            )
+
+        def acknowledged(state: TrackedState) -> bool:
+            return angle_distance(state.snapshot.jaw_angle_target, angle) <= tol
+
+        deadline = self._clock() + settings.rotate_timeout
+        self._port.set_jaw_angle(angle)
+        newer = 0
+        while True:
+            remaining = deadline - self._clock()
+            wait = self._port.wait_for(
+                lambda st: reached(st) or _fresh_fault(st, stale_fault),
+                max(0.0, min(remaining, REPUBLISH_PERIOD_S)),
+                newer_than=newer,
+            )
+            if not wait.timed_out and wait.state is not None:
+                if _fresh_fault(wait.state, stale_fault):
+                    raise _Stop(FailureReason.FAULT, _describe(wait.state.snapshot))
+                return
+            if self._clock() >= deadline:
+                self._timeout(
+                    wait.state,
+                    f"jaw angle {angle:.4f} rad not reached within {settings.rotate_timeout:g} s",
+                )
+            latest = self._port.latest
+            if latest is None or not acknowledged(latest):
+                # a Float64 has no seq, so a lost or early message is simply sent again
+                self._port.set_jaw_angle(angle)
+
+    def _do(self, op: Op, settings: ExecutionSettings) -> None:
+        latest = self._port.latest
+        stale_fault = _fault_signature(latest)
+        seq = self._seq.next(latest.snapshot.seq if latest else 0)
+        push = settings.push_distance if op == "push" else None
+        done_phase = DONE_PHASE[op]
+        newer = self._port.generation
+        self._port.send(GripperOrder(seq=seq, op=op, push_distance=push))
+
+        def finished(state: TrackedState) -> bool:
+            s = state.snapshot
+            return s.seq >= seq and s.phase == done_phase
+
+        wait = self._port.wait_for(
+            lambda st: finished(st) or _fresh_fault(st, stale_fault),
+            settings.command_timeout,
+            newer_than=newer,
+        )
+        if wait.timed_out or wait.state is None:
+            self._timeout(
+                wait.state,
+                f"{op} (seq {seq}) not done within {settings.command_timeout:g} s",
+            )
+        final = wait.state
+        if final is not None and _fresh_fault(final, stale_fault):
+            raise _Stop(FailureReason.FAULT, f"{op} (seq {seq}): {_describe(final.snapshot)}")
+
+    def _timeout(self, last: TrackedState | None, detail: str) -> NoReturn:
+        """Raise the failure for a timed-out wait: a fault if the gripper sits in one."""
+        newest = self._port.latest or last
+        if newest is not None and newest.snapshot.phase == "fault":
+            raise _Stop(FailureReason.FAULT, f"{detail}; {_describe(newest.snapshot)}")
+        age = ""
+        if newest is not None:
+            age = f"; last state {self._clock() - newest.received_at:.1f} s ago"
+        raise _Stop(
+            FailureReason.TIMEOUT,
+            f"{detail}; {_describe(newest.snapshot if newest else None)}{age}",
+        )
+
+
+def _fresh_fault(state: TrackedState, stale: tuple[int, str | None] | None) -> bool:
+    """True for a fault state that is not the one the gripper was already in before."""
+    sig = _fault_signature(state)
+    return sig is not None and sig != stale

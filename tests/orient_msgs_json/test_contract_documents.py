@@ -1,0 +1,189 @@
+"""Every contract type round-trips through JSON, and a wrong document names its bad field."""
+
+from __future__ import annotations
+
+import json
+import math
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+import orient_msgs_json as c
+
+EXAMPLES = Path(str(resources.files("orient_msgs_json"))) / "examples"
+RECT = c.Part(vertices=((-30.0, -20.0), (30.0, -20.0), (30.0, 20.0), (-30.0, 20.0)), name="rect")
+PLAN = c.PlanResponse.from_json((EXAMPLES / "plan_response.json").read_text())
+
+INSTANCES: list[c.Document] = [
+    c.PlanRequest(part=RECT, action="squeeze", request_id="r1"),
+    c.PlanRequest(part=c.Part(((0, 0), (1, 0), (0, 1)), units="m", center_of_mass=(0.2, 0.2))),
+    PLAN,
+    c.ErrorResponse("collinear", "all points on one line", "/part/vertices", "r1"),
+    c.ErrorResponse("invalid_json", "not JSON"),
+    c.ExecuteRequest(plan=PLAN, request_id="x"),
+    c.ExecuteRequest(part=RECT, action="push_grasp"),
+    c.ExecuteResult(True, None, None, "done", 2, PLAN, (0.78, 3.9), 1.5, "x"),
+    c.ExecuteResult(False, 1, "planner_error", "collinear", 0, None, (), 0.01),
+    c.ExecutionStatus(1, 2, "rotating", 0.5, None, 12.0, "x"),
+    c.ExecutionStatus(0, 0, "idle", None, "no plan", 0.0),
+    c.GripperCommand(1, "close"),
+    c.GripperCommand(2, "push", 0.04),
+    c.GripperState(3, "closed", 0.1, 0.1, 0.03, None, 1.25),
+    c.GripperState(3, "fault", 0.1, 0.2, 0.03, "seq not increasing", 1.5),
+    c.SimResetRequest(part=RECT, yaw=1.0, position=(0.1, -0.2), seed=3),
+    c.SimResetRequest(part=RECT),
+    c.SimResetResult(0.5, (0.0, 0.1), "rect"),
+]
+
+
+@pytest.mark.parametrize("doc", INSTANCES, ids=lambda d: type(d).__name__)
+def test_document_round_trips_through_json_text_and_dict(doc: c.Document) -> None:
+    text = doc.to_json()
+    again = type(doc).from_json(text)
+    assert again == doc
+    assert type(doc).from_dict(json.loads(text)) == doc
+    assert json.loads(text)["schema_version"] == 1
+
+
+def test_every_document_type_is_covered_by_the_round_trip_cases() -> None:
+    assert {type(d) for d in INSTANCES} == set(c.DOCUMENT_TYPES)
+
+
+@pytest.mark.parametrize("path", sorted(EXAMPLES.glob("*.json")), ids=lambda p: p.name)
+def test_examples_parse_and_serialize_back_to_the_same_json(path: Path) -> None:
+    by_schema = {t.SCHEMA: t for t in c.DOCUMENT_TYPES}
+    name = max((n for n in by_schema if path.stem.startswith(n)), key=len)
+    original = json.loads(path.read_text())
+    assert json.loads(by_schema[name].from_json(path.read_text()).to_json()) == original
+
+
+def _req(**part: Any) -> dict[str, Any]:
+    return {"schema_version": 1, "part": {"vertices": [[0, 0], [1, 0], [0, 1]], **part}}
+
+
+BAD: list[tuple[type[c.Document], Any, str, str]] = [
+    (c.PlanRequest, {"schema_version": 1}, "/part", "invalid_document"),
+    (c.PlanRequest, {**_req(), "action": "spin"}, "/action", "invalid_document"),
+    (c.PlanRequest, {**_req(), "action": 3}, "/action", "invalid_document"),
+    (c.PlanRequest, _req(vertices=[[0, 0], [1, "a"]]), "/part/vertices/1/1", "invalid_document"),
+    (c.PlanRequest, _req(vertices=[[0, 0], [1, 2, 3]]), "/part/vertices/1", "invalid_document"),
+    (c.PlanRequest, _req(vertices={"x": 1}), "/part/vertices", "invalid_document"),
+    (c.PlanRequest, _req(units="furlong"), "/part/units", "invalid_document"),
+    (c.PlanRequest, _req(centre_of_mass=[0, 0]), "/part/centre_of_mass", "invalid_document"),
+    (c.PlanRequest, _req(center_of_mass=[0.1, math.nan]), "/part/center_of_mass/1", "non_finite"),
+    (c.PlanRequest, _req(name=7), "/part/name", "invalid_document"),
+    (c.PlanRequest, {**_req(), "request_id": 5}, "/request_id", "invalid_document"),
+    (c.GripperCommand, {"schema_version": 1, "seq": 0, "op": "close"}, "/seq", "invalid_document"),
+    (
+        c.GripperCommand,
+        {"schema_version": 1, "seq": 1, "op": "open", "push_distance": 0.1},
+        "/push_distance",
+        "invalid_document",
+    ),
+    (
+        c.GripperCommand,
+        {"schema_version": 1, "seq": True, "op": "open"},
+        "/seq",
+        "invalid_document",
+    ),
+    (
+        c.GripperState,
+        {**json.loads((EXAMPLES / "gripper_state.json").read_text()), "phase": "dancing"},
+        "/phase",
+        "invalid_document",
+    ),
+    (
+        c.GripperState,
+        {k: v for k, v in json.loads((EXAMPLES / "gripper_state.json").read_text()).items()}
+        | {"fault": 1},
+        "/fault",
+        "invalid_document",
+    ),
+    (c.ExecuteRequest, {"schema_version": 1}, "", "invalid_document"),
+    (c.ExecuteRequest, {**_req(), "plan": PLAN.to_dict()}, "", "invalid_document"),
+    (
+        c.SimResetRequest,
+        {**_req(), "position": [0.0]},
+        "/position",
+        "invalid_document",
+    ),
+    (
+        c.ErrorResponse,
+        {"schema_version": 1, "error": {"code": "x"}},
+        "/error/message",
+        "invalid_document",
+    ),
+]
+
+
+@pytest.mark.parametrize(("cls", "doc", "pointer", "code"), BAD)
+def test_wrong_document_is_rejected_naming_the_bad_field(
+    cls: type[c.Document], doc: Any, pointer: str, code: str
+) -> None:
+    with pytest.raises(c.ContractError) as info:
+        cls.from_dict(doc)
+    assert info.value.pointer == pointer
+    assert info.value.code == code
+    if pointer:
+        assert str(info.value).startswith(pointer + ":")
+
+
+@pytest.mark.parametrize(
+    ("text", "code"),
+    [
+        ("", "invalid_json"),
+        ("   \n", "invalid_json"),
+        ("{", "invalid_json"),
+        ("not json", "invalid_json"),
+        (b"\xff\xfe", "invalid_json"),
+        ("[1, 2]", "invalid_document"),
+        ('"a string"', "invalid_document"),
+        ('{"schema_version": 1, "part": {"vertices": [[0, NaN]]}}', "non_finite"),
+        ('{"schema_version": 1, "part": {"vertices": [[0, -Infinity]]}}', "non_finite"),
+        ('{"schema_version": 1, "part": {"vertices": [[0, 1e999]]}}', "non_finite"),
+    ],
+)
+def test_text_that_is_not_a_json_object_gets_its_own_code(text: str | bytes, code: str) -> None:
+    with pytest.raises(c.ContractError) as info:
+        c.PlanRequest.from_json(text)
+    assert info.value.code == code
+
+
+def test_text_longer_than_max_bytes_is_refused_before_parsing() -> None:
+    text = c.PlanRequest(part=RECT).to_json()
+    assert c.PlanRequest.from_json(text, max_bytes=len(text)).part == RECT
+    with pytest.raises(c.DocumentTooLargeError) as info:
+        c.PlanRequest.from_json(text + " ", max_bytes=len(text))
+    assert info.value.code == "request_too_large"
+
+
+def test_to_json_refuses_a_document_that_breaks_its_own_schema() -> None:
+    with pytest.raises(c.InvalidDocumentError) as info:
+        c.GripperCommand(0, "close").to_json()
+    assert info.value.pointer == "/seq"
+    with pytest.raises(c.NonFiniteNumberError):
+        c.SimResetResult(math.inf, (0.0, 0.0), "p").to_json()
+
+
+def test_error_response_from_an_error_with_code_and_field_keeps_both() -> None:
+    class Refused(Exception):
+        code = "collinear"
+        field = "/part/vertices"
+
+    resp = c.ErrorResponse.from_exception(Refused("all on one line"), request_id="q")
+    assert (resp.code, resp.field, resp.request_id) == ("collinear", "/part/vertices", "q")
+    assert c.ErrorResponse.from_exception(KeyError("x")).code == "internal_error"
+    err = c.ErrorResponse.from_exception(c.InvalidJsonError("bad"))
+    assert (err.code, err.message) == ("invalid_json", "bad")
+    remote = resp.to_exception()
+    assert isinstance(remote, c.RemoteError)
+    assert (remote.code, remote.pointer) == ("collinear", "/part/vertices")
+
+
+def test_part_converts_its_units_to_metres() -> None:
+    part = c.Part(((0.0, 0.0), (2.0, 0.0), (0.0, 1.0)), units="in", center_of_mass=(0.5, 0.25))
+    assert part.vertices_m()[1] == pytest.approx((0.0508, 0.0))
+    assert part.center_of_mass_m() == pytest.approx((0.0127, 0.00635))
+    assert c.Part.from_dict({"vertices": [[0, 0], [1, 0], [0, 1]]}).units == "mm"

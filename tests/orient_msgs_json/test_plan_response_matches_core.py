@@ -1,0 +1,37 @@
+"""The PlanResponse schema describes exactly what the planning core's Plan.to_dict() produces."""
+
+from __future__ import annotations
+
+import pytest
+
+import orient_msgs_json as c
+from orient_msgs_json.schema import load_schema
+from orient_planner_pkg import Plan, plan
+
+PARTS = {
+    "rectangle": [(-30, -20), (30, -20), (30, 20), (-30, 20)],
+    "4-gon": [(-42, -41), (48, -41), (39, 25), (-34, 59)],
+    "house": [(-25, -33), (25, -33), (25, 20), (0, 45), (-25, 20)],
+}
+
+
+@pytest.mark.parametrize("action", ["squeeze", "push_grasp"])
+@pytest.mark.parametrize("name", sorted(PARTS))
+def test_core_plan_dict_validates_as_plan_response_and_rebuilds_the_plan(
+    name: str, action: str
+) -> None:
+    p = plan(PARTS[name], action)
+    resp = c.PlanResponse.from_plan_dict(p.to_dict(), request_id=name)
+    again = c.PlanResponse.from_json(resp.to_json())
+    assert again == resp
+    assert Plan.from_dict(dict(again.plan)) == p
+    assert again.jaw_angles == p.jaw_angles
+    assert again.final_orientations == p.final_orientations
+    assert again.period == p.period
+    assert again.action == action
+
+
+def test_schema_lists_every_field_of_plan_to_dict_and_no_other() -> None:
+    fields = set(plan(PARTS["rectangle"], "squeeze").to_dict())
+    props = set(load_schema("plan_response")["properties"]) - {"schema_version", "request_id"}
+    assert props == fields
