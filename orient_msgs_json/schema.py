@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from collections.abc import Iterator, Mapping
 from functools import cache
 from importlib import resources
@@ -112,30 +113,119 @@ def _describe(error: jsonschema.exceptions.ValidationError) -> tuple[str, str]:
 
 def check_finite(value: Any, path: tuple[object, ...] = ()) -> None:
     """Raise :class:`NonFiniteNumberError` at the first NaN or infinite float in ``value``."""
-    if isinstance(value, float):
+    kind = type(value)
+    if kind is float:
         if not math.isfinite(value):
             raise NonFiniteNumberError(
                 f"{value!r} is not a finite number", pointer=pointer_of(path)
             )
+    elif kind is list or kind is tuple:
+        for i, item in enumerate(value):
+            t = type(item)
+            if t is float:
+                if not math.isfinite(item):
+                    check_finite(item, (*path, i))
+            elif t is not int and t is not str and t is not bool and item is not None:
+                check_finite(item, (*path, i))
     elif isinstance(value, Mapping):
-        for k, v in value.items():
-            check_finite(v, (*path, k))
+        for key, item in value.items():
+            check_finite(item, (*path, key))
     elif isinstance(value, list | tuple):
-        for i, v in enumerate(value):
-            check_finite(v, (*path, i))
+        for i, item in enumerate(value):
+            check_finite(item, (*path, i))
 
 
-def validate(doc: Any, name: str) -> None:
+# Arrays that can be huge (a 100,000-vertex outline, its hull, its stable orientations).
+# jsonschema is exact but costs ~30 µs per element; these are checked here in one pass against
+# the very constraint the schema states (point2 = exactly two JSON numbers; angles = numbers)
+# and then shown to jsonschema cut to their first _KEEP elements. If the fast check fails, the
+# array is left whole, so jsonschema reports the exact error and pointer.
+_KEEP = 64
+_PART_POINTS: tuple[tuple[str, ...], ...] = (("vertices",),)
+_PLAN_POINTS: tuple[tuple[str, ...], ...] = (("hull",),)
+_PLAN_NUMBERS: tuple[tuple[str, ...], ...] = (
+    ("stable_orientations",),
+    ("final_orientations",),
+    ("final_orientations_deg",),
+)
+_EMBEDDED: dict[str, dict[tuple[str, ...], str]] = {
+    "part": {(): "part"},
+    "plan_request": {("part",): "part"},
+    "sim_reset_request": {("part",): "part"},
+    "plan_response": {(): "plan"},
+    "execute_request": {("part",): "part", ("plan",): "plan"},
+    "execute_result": {("plan",): "plan"},
+}
+
+
+def _is_number(x: object) -> bool:
+    return type(x) is float or type(x) is int
+
+
+def _all_points(value: list[Any]) -> bool:
+    return all(
+        type(p) is list and len(p) == 2 and _is_number(p[0]) and _is_number(p[1]) for p in value
+    )
+
+
+def _all_numbers(value: list[Any]) -> bool:
+    return all(_is_number(x) for x in value)
+
+
+def _big_arrays(name: str) -> Iterator[tuple[tuple[str, ...], bool]]:
+    """(path, is_points) of every possibly huge array in schema ``name``."""
+    for prefix, kind in _EMBEDDED.get(name, {}).items():
+        for path in _PART_POINTS if kind == "part" else _PLAN_POINTS:
+            yield (*prefix, *path), True
+        if kind == "plan":
+            for path in _PLAN_NUMBERS:
+                yield (*prefix, *path), False
+    if name == "execute_result":
+        yield ("predicted_orientations",), False
+
+
+def _shrunk(doc: Any, name: str) -> Any:
+    """``doc`` with each huge array that passes the fast check cut to ``_KEEP`` elements (the
+    containers on the way copied; ``doc`` itself is not changed)."""
+    for path, is_points in _big_arrays(name):
+        parents = [doc]
+        for key in path:
+            node = parents[-1]
+            if not isinstance(node, dict) or key not in node:
+                break
+            parents.append(node[key])
+        else:
+            value = parents[-1]
+            if not isinstance(value, list) or len(value) <= _KEEP:
+                continue
+            if not (_all_points(value) if is_points else _all_numbers(value)):
+                continue
+            new: Any = value[:_KEEP]
+            for key, parent in zip(reversed(path), reversed(parents[:-1]), strict=True):
+                new = {**parent, key: new}
+            doc = new
+    return doc
+
+
+def validate(doc: Any, name: str, *, known_finite: bool = False) -> None:
     """Validate ``doc`` against schema ``name``.
 
-    Raises :class:`NonFiniteNumberError` for NaN/infinite numbers and
-    :class:`InvalidDocumentError` (with the pointer of the offending field) otherwise.
+    Raises :class:`NonFiniteNumberError` for NaN/infinite numbers (not looked for if
+    ``known_finite``) and :class:`InvalidDocumentError` (with the pointer of the offending field)
+    otherwise.
     """
-    check_finite(doc)
-    error = jsonschema.exceptions.best_match(_validator(name).iter_errors(doc))
+    if not known_finite:
+        check_finite(doc)
+    error = jsonschema.exceptions.best_match(_validator(name).iter_errors(_shrunk(doc, name)))
     if error is not None:
         pointer, message = _describe(error)
         raise InvalidDocumentError(message, pointer=pointer)
+
+
+# A JSON number too large for a double (it parses as inf): an exponent of 3+ digits, or 300+
+# digits in a row. Only if this matches (or NaN/Infinity appear) is the parsed document walked
+# for non-finite values.
+_HUGE_NUMBER = re.compile(r"[eE]\+?0*[1-9][0-9]{2,}|[0-9]{300,}")
 
 
 def parse_json(source: str | bytes | bytearray, *, max_bytes: int | None = None) -> Any:
@@ -154,14 +244,23 @@ def parse_json(source: str | bytes | bytearray, *, max_bytes: int | None = None)
         raise InvalidJsonError(f"text is not UTF-8: {err}") from err
     if not text.strip():
         raise InvalidJsonError("empty text is not a JSON document")
+    constants: list[str] = []
+
+    def constant(name: str) -> float:
+        constants.append(name)
+        return float(name)
+
     try:
-        return json.loads(text)
+        data = json.loads(text, parse_constant=constant)
     except json.JSONDecodeError as err:
         raise InvalidJsonError(
             f"not JSON: {err.msg} at line {err.lineno} column {err.colno}"
         ) from err
     except RecursionError as err:
         raise InvalidJsonError("JSON nested too deeply") from err
+    if constants or _HUGE_NUMBER.search(text):
+        check_finite(data)
+    return data
 
 
 def load_document(
@@ -172,17 +271,18 @@ def load_document(
     Raises :class:`ContractError` subclasses (see :func:`parse_json` and :func:`validate`); a
     JSON value that is not an object is an :class:`InvalidDocumentError` at pointer ``""``.
     """
+    parsed = not isinstance(source, Mapping)
     data = source if isinstance(source, Mapping) else parse_json(source, max_bytes=max_bytes)
     if not isinstance(data, Mapping):
         raise InvalidDocumentError(f"expected a JSON object, got {type(data).__name__}", pointer="")
-    validate(data, name)
+    validate(data, name, known_finite=parsed)
     return dict(data)
 
 
 def dump_json(doc: Mapping[str, Any]) -> str:
     """Serialize compactly; NaN/infinite values raise :class:`NonFiniteNumberError`."""
     try:
-        return json.dumps(doc, allow_nan=False, separators=(",", ":"), ensure_ascii=False)
+        return json.dumps(doc, allow_nan=False, separators=(",", ":"))
     except ValueError as err:
         check_finite(doc)
         raise ContractError(str(err)) from err

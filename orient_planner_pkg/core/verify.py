@@ -3,7 +3,7 @@
 It shares nothing with the planning loop but the transfer function's evaluation ``f(ψ)``:
 every step of ``f`` is tried as a starting orientation (its left end, middle and right end),
 so every stable orientation is reached after the first action; before each later action every
-possible orientation is disturbed to the edges of that step's margin. The plan passes only if
+possible orientation is disturbed to both edges of that step's margin. The plan passes only if
 the part always ends at exactly the reported final orientations.
 """
 
@@ -56,7 +56,9 @@ def verify_plan(
                 raise VerificationError(f"step at {alpha:.6f} rad has a non-positive margin")
             phi = unique_angles(phi)
             off = MARGIN_EDGE * margin
-            phi = np.concatenate([phi - off, phi, phi + off])
+            # Both edges suffice: a lifted monotone map sends everything between two
+            # orientations between their images, so equal edge images mean equal middles.
+            phi = np.concatenate([phi - off, phi + off])
         phi = alpha + f(phi - alpha)
     reached = unique_angles(phi, tol=10 * SAME_ANGLE_TOL)
     claimed = unique_angles(final_orientations, tol=10 * SAME_ANGLE_TOL)

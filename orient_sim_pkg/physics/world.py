@@ -30,7 +30,6 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
 import pybullet as pb
 
 from ..backend import GripperReadings
@@ -217,7 +216,11 @@ class FeederWorld:
         prism = [(float(x), float(y), z) for z in (0.0, t) for x, y in part.hull]
         shape = pb.createCollisionShape(pb.GEOM_MESH, vertices=prism, physicsClientId=c)
         visual = pb.createVisualShape(
-            pb.GEOM_MESH, vertices=prism, rgbaColor=(0.9, 0.5, 0.1, 1.0), physicsClientId=c
+            pb.GEOM_MESH,
+            vertices=prism,
+            indices=_prism_triangles(len(part.hull)),
+            rgbaColor=(0.9, 0.5, 0.1, 1.0),
+            physicsClientId=c,
         )
         inertial = (
             (float(part.com[0]), float(part.com[1]), t / 2.0),
@@ -420,6 +423,15 @@ class FeederWorld:
         )
 
 
-def as_array(points: Any) -> np.ndarray[Any, np.dtype[np.float64]]:
-    """A float array view (helper for callers holding pybullet tuples)."""
-    return np.asarray(points, dtype=float)
+
+def _prism_triangles(n: int) -> list[int]:
+    """Triangle indices of a convex prism whose 2n vertices are the CCW bottom ring then the
+    top ring (outward normals)."""
+    out: list[int] = []
+    for i in range(1, n - 1):
+        out += [0, i + 1, i]  # bottom, facing down
+        out += [n, n + i, n + i + 1]  # top, facing up
+    for i in range(n):
+        j = (i + 1) % n
+        out += [i, j, n + j, i, n + j, n + i]
+    return out

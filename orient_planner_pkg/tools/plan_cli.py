@@ -1,0 +1,144 @@
+"""``orient-plan``: plan a part from a file or a vertex list, print a table or JSON, draw it.
+
+Exit status: 0 on success, 2 on invalid input (one ``error: …`` line on stderr), 1 when the
+planner service could not be reached.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from ..core import OrientError, Plan, plan, transfer_function
+from ..parts import PartDocument, PartFileError, resolve_part
+
+EXIT_OK = 0
+EXIT_UNAVAILABLE = 1
+EXIT_INVALID = 2
+
+
+def _parse_pairs(text: str, what: str) -> list[list[float]]:
+    try:
+        pairs = [[float(c) for c in token.split(",")] for token in text.split()]
+    except ValueError as err:
+        raise PartFileError(f"{what} must be 'x,y' number pairs: {err}", field=what) from err
+    if any(len(p) != 2 for p in pairs):
+        raise PartFileError(f"{what} must be 'x,y' pairs separated by spaces", field=what)
+    return pairs
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="orient-plan",
+        description="Shortest sensorless plan of parallel-jaw squeezes or push-grasps that "
+        "orients a polygonal part up to symmetry (Goldberg 1993).",
+    )
+    src = parser.add_mutually_exclusive_group(required=True)
+    src.add_argument(
+        "part", nargs="?", help="part file (JSON), or a built-in part name such as fourgon"
+    )
+    src.add_argument("--vertices", help='vertices instead of a file: "x,y x,y ..." (mm)')
+    parser.add_argument(
+        "--action", choices=["squeeze", "push-grasp", "push_grasp"], default="squeeze"
+    )
+    parser.add_argument("--com", help="centre of mass 'X,Y' (part units; default: centroid)")
+    parser.add_argument("--json", action="store_true", help="print Plan.to_dict() as JSON")
+    parser.add_argument("--plot", type=Path, help="write a figure of the plan to this PNG")
+    parser.add_argument(
+        "--service", action="store_true", help="ask the running planner node instead"
+    )
+    parser.add_argument(
+        "--timeout", type=float, default=10.0, help="service timeout in seconds (--service)"
+    )
+    return parser
+
+
+def _part_from_args(args: argparse.Namespace) -> PartDocument:
+    if args.vertices is not None:
+        doc = PartDocument(
+            name="vertices", vertices=np.asarray(_parse_pairs(args.vertices, "vertices"))
+        )
+    else:
+        doc = resolve_part(args.part)
+    if args.com is not None:
+        com = _parse_pairs(args.com.replace(" ", ""), "com")
+        if len(com) != 1:
+            raise PartFileError("--com must be one 'X,Y' pair", field="center_of_mass")
+        doc = PartDocument(doc.name, doc.vertices, doc.units, np.asarray(com[0]))
+    return doc
+
+
+def format_plan(result: Plan, part_name: str) -> str:
+    """A readable table of a plan: steps in degrees with margins, finals, period, timing."""
+    lines = [
+        f"part: {part_name}   action: {result.action.value}   "
+        f"hull vertices: {len(result.hull)}   plan length: {len(result)}",
+        "",
+        f"{'step':>4}  {'jaw angle (deg)':>15}  {'margin (deg)':>12}",
+    ]
+    for k, step in enumerate(result.steps, start=1):
+        margin = "-" if step.margin is None else f"±{math.degrees(step.margin):.2f}"
+        lines.append(f"{k:>4}  {math.degrees(step.jaw_angle):>15.2f}  {margin:>12}")
+    finals = ", ".join(f"{math.degrees(a):.2f}" for a in result.final_orientations)
+    lines += [
+        "",
+        f"final orientations (deg): {finals}",
+        f"period: {math.degrees(result.period):.2f} deg   symmetry order: "
+        f"{result.symmetry_order}   stable orientations: {len(result.stable_orientations)}",
+        f"verified: {'yes' if result.verified else 'no'}   "
+        f"planning time: {result.planning_time_ms:.2f} ms",
+    ]
+    return "\n".join(lines)
+
+
+def _plan_in_process(doc: PartDocument, action: str) -> Plan:
+    return plan(doc.vertices, action, doc.center_of_mass)
+
+
+def _plan_via_service(doc: PartDocument, action: str, timeout: float) -> Plan:
+    from ..client import plan_via_service  # rclpy only when asked for
+
+    return plan_via_service(doc.to_dict(), action, timeout)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    action = args.action.replace("-", "_")
+    try:
+        doc = _part_from_args(args)
+        if args.service:
+            result = _plan_via_service(doc, action, args.timeout)
+        else:
+            result = _plan_in_process(doc, action)
+        if args.plot is not None:
+            from ..plotting.plan_figure import draw_plan
+
+            tf = transfer_function(doc.vertices, action, doc.center_of_mass)
+            draw_plan(result, tf, args.plot, part_name=doc.name)
+    except OrientError as err:
+        print(f"error: {err.message}", file=sys.stderr)
+        return EXIT_INVALID
+    except Exception as err:
+        code = getattr(err, "code", None)
+        if code is not None and code not in {"timeout", "unavailable"}:
+            print(f"error: {err}", file=sys.stderr)
+            return EXIT_INVALID
+        print(f"error: {err}", file=sys.stderr)
+        return EXIT_UNAVAILABLE
+    if args.json:
+        print(json.dumps(result.to_dict()))
+    else:
+        print(format_plan(result, doc.name))
+        if args.plot is not None:
+            print(f"figure: {args.plot}")
+    return EXIT_OK
+
+
+if __name__ == "__main__":
+    sys.exit(main())
