@@ -161,9 +161,8 @@ def _drop_duplicates(points: FloatArray, tol: float) -> FloatArray:
     """Drop consecutive (cyclic) duplicates, including a closing copy of the first vertex."""
     step = np.hypot(*(points - np.roll(points, 1, axis=0)).T)
     keep = step > tol
-    if not keep.any():
-        return points[:1]
-    return points[keep]
+    kept: FloatArray = points[keep] if keep.any() else points[:1]
+    return kept
 
 
 def _twice_signed_area(points: FloatArray) -> float:

@@ -73,7 +73,7 @@ class TransferFunction(StepFunction):
 def _potential_step_function(potential: PiecewiseSinusoid, length_tol: float) -> StepFunction:
     """The step function that descends ``potential`` to its next local minimum, in ψ."""
     maxima_beta, minima_beta = potential.extrema(length_tol)
-    turns = int(round(2 * np.pi / potential.period))
+    turns = round(2 * np.pi / potential.period)
     shifts = potential.period * np.arange(turns)
     maxima = psi_of_beta((maxima_beta[None, :] + shifts[:, None]).ravel())
     minima = psi_of_beta((minima_beta[None, :] + shifts[:, None]).ravel())

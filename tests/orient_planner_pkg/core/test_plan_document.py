@@ -1,0 +1,56 @@
+"""``Plan.to_dict()`` is the documented JSON document and round-trips through ``from_dict``."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import pytest
+from planning_fixtures.part_catalogue import HOUSE, RECTANGLE
+
+from orient_planner_pkg import Plan, plan
+from orient_planner_pkg.core import InvalidShapeError
+
+KEYS = {
+    "action",
+    "plan_length",
+    "steps",
+    "final_orientations",
+    "final_orientations_deg",
+    "period",
+    "symmetry_order",
+    "stable_orientations",
+    "hull",
+    "center_of_mass",
+    "s_intervals",
+    "verified",
+    "planning_time_ms",
+}
+
+
+def test_plan_document_has_exactly_the_documented_keys_and_is_json() -> None:
+    doc = plan(RECTANGLE, "squeeze").to_dict()
+    assert set(doc) == KEYS
+    assert json.loads(json.dumps(doc)) == doc
+    assert doc["plan_length"] == len(doc["steps"]) == 2
+    assert doc["steps"][0] == {
+        "jaw_angle": 0.0,
+        "jaw_angle_deg": 0.0,
+        "margin": None,
+        "margin_deg": None,
+    }
+    assert doc["steps"][1]["jaw_angle_deg"] == pytest.approx(45.0)
+    assert doc["steps"][1]["margin_deg"] == pytest.approx(11.31, abs=0.01)
+    assert doc["final_orientations_deg"] == pytest.approx([45.0, 225.0])
+    assert doc["period"] == pytest.approx(math.pi)
+    assert set(doc["s_intervals"][0]) == {"start", "end", "image_start", "image_end"}
+
+
+def test_plan_document_round_trips() -> None:
+    original = plan(HOUSE, "push_grasp")
+    assert Plan.from_dict(json.loads(json.dumps(original.to_dict()))) == original
+
+
+def test_a_document_that_is_not_a_plan_is_refused() -> None:
+    with pytest.raises(InvalidShapeError):
+        Plan.from_dict({"action": "squeeze"})

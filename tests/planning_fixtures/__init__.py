@@ -1,0 +1,1 @@
+"""Shared fixtures of the planning-core tests: part catalogue, strategies, oracle."""
