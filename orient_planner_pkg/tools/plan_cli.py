@@ -15,12 +15,16 @@ from pathlib import Path
 
 import numpy as np
 
+from orient_msgs_json import ContractError
+
 from ..core import OrientError, Plan, plan, transfer_function
 from ..parts import PartDocument, PartFileError, resolve_part
 
 EXIT_OK = 0
 EXIT_UNAVAILABLE = 1
 EXIT_INVALID = 2
+#: Error codes that mean "the planner service did not answer", not "your input is wrong".
+UNAVAILABLE_CODES = frozenset({"service_unavailable", "timeout"})
 
 
 def _parse_pairs(text: str, what: str) -> list[list[float]]:
@@ -123,14 +127,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             draw_plan(result, tf, args.plot, part_name=doc.name)
     except OrientError as err:
         print(f"error: {err.message}", file=sys.stderr)
-        return EXIT_INVALID
-    except Exception as err:
-        code = getattr(err, "code", None)
-        if code is not None and code not in {"timeout", "unavailable"}:
-            print(f"error: {err}", file=sys.stderr)
-            return EXIT_INVALID
+        return EXIT_UNAVAILABLE if err.code in UNAVAILABLE_CODES else EXIT_INVALID
+    except ContractError as err:  # the planner node refused the request
         print(f"error: {err}", file=sys.stderr)
-        return EXIT_UNAVAILABLE
+        return EXIT_INVALID
     if args.json:
         print(json.dumps(result.to_dict()))
     else:
