@@ -34,14 +34,11 @@ class StepFunction:
 
     def __call__(self, psi: ArrayLike) -> FloatArray:
         """Orientation after the action for orientations ``psi`` before it (lifted, radians)."""
-        x = np.asarray(psi, dtype=float)
-        turns = np.floor((x - self.starts[0]) / TWO_PI)
-        reduced = x - turns * TWO_PI
-        idx = np.searchsorted(self.starts, reduced, side="right") - 1
-        wrapped = idx < 0  # rounding put ``reduced`` just below starts[0]
-        idx = np.where(wrapped, len(self.starts) - 1, idx)
-        turns = np.where(wrapped, turns - 1, turns)
-        return np.asarray(self.values[idx] + turns * TWO_PI, dtype=float)
+        x = np.asarray(psi, dtype=float) - self.starts[0]
+        reduced = np.mod(x, TWO_PI)  # in [0, 2π]; the first step starts at 0
+        idx = np.searchsorted(self.starts - self.starts[0], reduced, side="right") - 1
+        # x − reduced is a whole number of turns (up to rounding), which lifts the value.
+        return np.asarray(self.values[idx] + (x - reduced), dtype=float)
 
     @property
     def discontinuities(self) -> FloatArray:
