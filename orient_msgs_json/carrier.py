@@ -55,8 +55,9 @@ def fill_carrier_response(resp: Any, doc: Document, success: bool | None = None)
 
     ``success`` defaults to ``False`` for an :class:`ErrorResponse` and ``True`` otherwise.
     """
+    message = doc.to_json()  # validated first: a bad document leaves ``resp`` untouched
     resp.success = not isinstance(doc, ErrorResponse) if success is None else success
-    resp.message = doc.to_json()
+    resp.message = message
     return resp
 
 

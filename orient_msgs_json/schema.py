@@ -17,9 +17,12 @@ from typing import Any
 
 import jsonschema
 import jsonschema.exceptions
+import jsonschema.protocols
+import jsonschema.validators
 from referencing import Registry, Resource
 from referencing.jsonschema import DRAFT202012
 
+from ._fast_check import Check, Compiler, Unsupported, is_json_number
 from .errors import (
     ContractError,
     DocumentTooLargeError,
@@ -67,9 +70,31 @@ def _registry() -> Registry[Any]:
     return Registry().with_resources(resources_)
 
 
+def _is_array(_checker: object, instance: object) -> bool:
+    return isinstance(instance, list | tuple)
+
+
+#: Draft 2020-12 with Python tuples accepted as JSON arrays (documents built in Python).
+_Validator: Any = jsonschema.validators.extend(  # type: ignore[no-untyped-call]
+    jsonschema.Draft202012Validator,
+    type_checker=jsonschema.Draft202012Validator.TYPE_CHECKER.redefine("array", _is_array),
+)
+
+
 @cache
-def _validator(name: str) -> jsonschema.Draft202012Validator:
-    return jsonschema.Draft202012Validator(load_schema(name), registry=_registry())
+def _validator(name: str) -> jsonschema.protocols.Validator:
+    validator: jsonschema.protocols.Validator = _Validator(load_schema(name), registry=_registry())
+    return validator
+
+
+@cache
+def _fast_check(name: str) -> Check | None:
+    """The compiled yes/no check of schema ``name``, or None if it cannot be compiled."""
+    compiler = Compiler({load_schema(n)["$id"]: load_schema(n) for n in SCHEMA_NAMES})
+    try:
+        return compiler.check_for(load_schema(name)["$id"])
+    except Unsupported:
+        return None
 
 
 def _escape(token: object) -> str:
@@ -113,13 +138,12 @@ def _describe(error: jsonschema.exceptions.ValidationError) -> tuple[str, str]:
 
 def check_finite(value: Any, path: tuple[object, ...] = ()) -> None:
     """Raise :class:`NonFiniteNumberError` at the first NaN or infinite float in ``value``."""
-    kind = type(value)
-    if kind is float:
+    if isinstance(value, float):
         if not math.isfinite(value):
             raise NonFiniteNumberError(
                 f"{value!r} is not a finite number", pointer=pointer_of(path)
             )
-    elif kind is list or kind is tuple:
+    elif isinstance(value, list | tuple):
         for i, item in enumerate(value):
             t = type(item)
             if t is float:
@@ -130,9 +154,6 @@ def check_finite(value: Any, path: tuple[object, ...] = ()) -> None:
     elif isinstance(value, Mapping):
         for key, item in value.items():
             check_finite(item, (*path, key))
-    elif isinstance(value, list | tuple):
-        for i, item in enumerate(value):
-            check_finite(item, (*path, i))
 
 
 # Arrays that can be huge (a 100,000-vertex outline, its hull, its stable orientations).
@@ -158,18 +179,18 @@ _EMBEDDED: dict[str, dict[tuple[str, ...], str]] = {
 }
 
 
-def _is_number(x: object) -> bool:
-    return type(x) is float or type(x) is int
-
-
-def _all_points(value: list[Any]) -> bool:
+def _all_points(value: list[Any] | tuple[Any, ...]) -> bool:
     return all(
-        type(p) is list and len(p) == 2 and _is_number(p[0]) and _is_number(p[1]) for p in value
+        (type(p) is list or type(p) is tuple)
+        and len(p) == 2
+        and is_json_number(p[0])
+        and is_json_number(p[1])
+        for p in value
     )
 
 
-def _all_numbers(value: list[Any]) -> bool:
-    return all(_is_number(x) for x in value)
+def _all_numbers(value: list[Any] | tuple[Any, ...]) -> bool:
+    return all(is_json_number(x) for x in value)
 
 
 def _big_arrays(name: str) -> Iterator[tuple[tuple[str, ...], bool]]:
@@ -196,7 +217,7 @@ def _shrunk(doc: Any, name: str) -> Any:
             parents.append(node[key])
         else:
             value = parents[-1]
-            if not isinstance(value, list) or len(value) <= _KEEP:
+            if not isinstance(value, list | tuple) or len(value) <= _KEEP:
                 continue
             if not (_all_points(value) if is_points else _all_numbers(value)):
                 continue
@@ -216,7 +237,11 @@ def validate(doc: Any, name: str, *, known_finite: bool = False) -> None:
     """
     if not known_finite:
         check_finite(doc)
-    error = jsonschema.exceptions.best_match(_validator(name).iter_errors(_shrunk(doc, name)))
+    doc = _shrunk(doc, name)
+    fast = _fast_check(name)
+    if fast is not None and fast(doc):
+        return
+    error = jsonschema.exceptions.best_match(_validator(name).iter_errors(doc))
     if error is not None:
         pointer, message = _describe(error)
         raise InvalidDocumentError(message, pointer=pointer)

@@ -9,7 +9,6 @@ from orient_msgs_json import (
     GripperState,
     PlanResponse,
 )
-
 from orient_planner_pkg.execution.port import GripperOrder
 from orient_planner_pkg.execution.results import ExecutionOutcome, FailureReason, StatusUpdate
 from orient_planner_pkg.execution.tracker import GripperSnapshot

@@ -28,15 +28,23 @@ from orient_planner_pkg.execution.tracker import GripperSnapshot, TrackedState, 
 
 #: phases in which the jaws are open and the gripper may rotate
 READY_PHASES = frozenset({"idle", "open"})
+#: a gripper state older than this (s) when a plan starts is not trusted; a fresh one is awaited
+#: (grippers publish their state at a steady rate, the simulator at tens of Hz)
+STALE_STATE_S = 1.0
 #: how often (s) an unacknowledged jaw angle command is published again
 REPUBLISH_PERIOD_S = 0.5
 
 
 @dataclass(frozen=True)
 class ExecutionSettings:
-    """Timeouts in s, ``angle_tolerance`` in rad, ``push_distance`` in m (None: gripper default)."""
+    """Timeouts in s, ``angle_tolerance`` in rad, ``push_distance`` in m (None: gripper default).
+
+    ``state_timeout`` bounds the wait for a first gripper state when no state has been seen
+    yet (a gripper that has just started, or one whose publisher is still being discovered).
+    """
 
     command_timeout: float = 5.0
+    state_timeout: float = 10.0
     rotate_timeout: float = 5.0
     angle_tolerance: float = 0.005
     push_distance: float | None = None
@@ -165,14 +173,33 @@ class PlanRunner:
             raise _Stop(FailureReason.CANCELLED, "cancel requested")
 
     def _prepare(self, settings: ExecutionSettings, cancel: CancelToken) -> None:
-        """Wait for a gripper state; open the jaws first if they are not open."""
-        first = self._port.wait_for(lambda _s: True, settings.command_timeout)
+        """Wait for a gripper state; refuse a gripper in fault; open the jaws if not open."""
+        latest = self._port.latest
+        fresh_after = self._clock() - STALE_STATE_S
+
+        def fresh(state: TrackedState) -> bool:
+            return state.received_at >= fresh_after
+
+        first = self._port.wait_for(fresh, settings.state_timeout)
         if first.timed_out or first.state is None:
+            last = (
+                ""
+                if latest is None
+                else f"; last one {self._clock() - latest.received_at:.1f} s ago"
+            )
             raise _Stop(
                 FailureReason.TIMEOUT,
-                f"no gripper state on /gripper/state within {settings.command_timeout:g} s",
+                f"no fresh gripper state on /gripper/state within {settings.state_timeout:g} s"
+                + last,
             )
-        if first.state.snapshot.phase not in READY_PHASES:
+        snapshot = first.state.snapshot
+        if snapshot.phase == "fault":
+            # faults are sticky until the gripper (or simulator) is reset
+            raise _Stop(
+                FailureReason.FAULT,
+                f"the gripper is in fault before the plan: {_describe(snapshot)}; reset it first",
+            )
+        if snapshot.phase not in READY_PHASES:
             self._check_cancel(cancel)
             self._do("open", settings)
 

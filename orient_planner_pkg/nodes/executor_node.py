@@ -14,6 +14,7 @@ the cancel service keep running while an execute callback waits.
 
 from __future__ import annotations
 
+import signal
 import sys
 import threading
 import time
@@ -24,7 +25,7 @@ import rclpy
 from diagnostic_msgs.srv import AddDiagnostics
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from rclpy.callback_groups import ReentrantCallbackGroup
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import (
     DurabilityPolicy,
@@ -32,6 +33,7 @@ from rclpy.qos import (
     QoSProfile,
     ReliabilityPolicy,
 )
+from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import Float64, String
 from std_srvs.srv import Trigger
 
@@ -110,6 +112,12 @@ PARAMETERS: dict[str, tuple[float, ParameterDescriptor]] = {
     "rotate_timeout": (
         5.0,
         _float_param("longest wait for the jaws to reach a commanded angle (s)", 0.05, 600.0),
+    ),
+    "state_timeout": (
+        10.0,
+        _float_param(
+            "longest wait for a first /gripper/state when none was seen yet (s)", 0.05, 600.0
+        ),
     ),
     "angle_tolerance": (
         0.005,
@@ -210,11 +218,17 @@ class ExecutorNode(Node):
         return ExecutionSettings(
             command_timeout=self._param("command_timeout"),
             rotate_timeout=self._param("rotate_timeout"),
+            state_timeout=self._param("state_timeout"),
             angle_tolerance=self._param("angle_tolerance"),
             push_distance=push if push > 0 else None,
         )
 
     # -- services ---------------------------------------------------------------------------
+
+    @property
+    def busy(self) -> bool:
+        """True while an execution runs."""
+        return self._busy.locked()
 
     def stop(self) -> None:
         """Ask a running execution to stop before its next command (used on shutdown)."""
@@ -241,6 +255,9 @@ class ExecutorNode(Node):
         try:
             self._cancel.reset()
             result = self._execute(request)
+        except Exception as err:  # a bug must not take the node down; report it instead
+            self.get_logger().error(f"execute failed internally: {err!r}")
+            return fill_carrier_response(resp, ErrorResponse.from_exception(err))
         finally:
             self._busy.release()
         return fill_carrier_response(resp, result)
@@ -268,8 +285,11 @@ class ExecutorNode(Node):
             return planner_failure_document(f"unusable plan: {err}", time.monotonic() - start, rid)
         self.get_logger().info(f"executing {len(steps)}-step {plan.action} plan")
         outcome = self._runner.run(steps, self._settings(), self._cancel, publish)
-        level = self.get_logger().info if outcome.ok else self.get_logger().warning
-        level(f"execution finished: {outcome.message} in {outcome.wall_s:.3f} s")
+        text = f"execution finished: {outcome.message} in {outcome.wall_s:.3f} s"
+        if outcome.ok:
+            self.get_logger().info(text)
+        else:
+            self.get_logger().warning(text)
         return result_document(outcome, plan, rid)
 
     def _plan(self, request: ExecuteRequest) -> PlanResponse:
@@ -285,7 +305,7 @@ class ExecutorNode(Node):
         done = threading.Event()
         future.add_done_callback(lambda _f: done.set())
         if not done.wait(max(0.0, deadline - time.monotonic())):
-            future.cancel()
+            self._planner.remove_pending_request(future)
             raise PlannerCallError(f"{PLAN_SERVICE} did not answer within {timeout:g} s")
         try:
             return carrier_response_to(future.result(), PlanResponse)
@@ -297,21 +317,40 @@ class PlannerCallError(ExecutionError):
     """The planner could not be reached or answered with an error."""
 
 
+#: longest wait (s) on shutdown for an execution in progress to reach a command boundary
+SHUTDOWN_GRACE_S = 5.0
+
+
 def main(args: list[str] | None = None) -> int:
-    """Run the node until SIGINT/SIGTERM; returns the process exit code."""
-    rclpy.init(args=args)
+    """Run the node until SIGINT/SIGTERM; returns the process exit code (0 on a signal).
+
+    The process installs its own signal handlers (rclpy's are off), so a signal only sets a
+    flag: the loop keeps spinning until a running execution has stopped at a command boundary
+    (at most ``SHUTDOWN_GRACE_S``), then shuts down in order.
+    """
+    stop = threading.Event()
+
+    def on_signal(_signum: int, _frame: object) -> None:
+        stop.set()
+
+    signal.signal(signal.SIGINT, on_signal)
+    signal.signal(signal.SIGTERM, on_signal)
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     node: ExecutorNode | None = None
     executor = MultiThreadedExecutor(num_threads=2)
     try:
         node = ExecutorNode()
         executor.add_node(node)
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        while not stop.is_set():
+            executor.spin_once(timeout_sec=0.1)
+        node.stop()
+        deadline = time.monotonic() + SHUTDOWN_GRACE_S
+        while node.busy and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.05)
     finally:
         if node is not None:
-            node.stop()
-        executor.shutdown(timeout_sec=10.0)
+            executor.remove_node(node)
+        executor.shutdown(timeout_sec=SHUTDOWN_GRACE_S)
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()

@@ -11,6 +11,16 @@ Usage (what a launcher runs)::
 
     recorder --ros-args -p output:=bags/run.mcap [-p compression:=zstd] [-p split_size_bytes:=N]
 
+Parameters (read-only, with descriptors): ``output`` (path; default ``bags/<UTC time>.mcap``),
+``compression`` (none|zstd|lz4), ``chunk_size`` (bytes), ``split_size_bytes`` /
+``split_duration_s`` (0: no split), ``discovery_period_s``, ``queue_size`` (messages before
+dropping), ``flush_period_s``, ``depth`` (subscription history), ``service_events``
+(decodable|rosbag2, see :mod:`~orient_planner_pkg.recording.msg_definitions`),
+``exclude_regex``, ``status_period_s`` (drop reports in the log) and ``executor``: ``single``
+(default; rclpy's Python executor, each callback also takes what else is queued on its
+subscription; publish time = DDS source time) or ``events`` (rclpy's C++ EventsExecutor, less
+CPU, but this rclpy gives it no message info, so publish time = receive time).
+
 On exit it prints one JSON line on stdout:
 ``{"recorder": "cell_recorder", "bag": PATH, "paths": [...], "messages": N, "received": N,
 "dropped": N, "lost": N, "topics": {TOPIC: N}}`` and returns 0 (2 for bad parameters).
@@ -37,11 +47,16 @@ from orient_planner_pkg.recording.errors import RecordingError
 from orient_planner_pkg.recording.mcap_bag_writer import McapBagWriter, TopicSpec, WriterOptions
 from orient_planner_pkg.recording.msg_definitions import LocalDefinitionSource
 from orient_planner_pkg.recording.queued_recorder import QueuedRecorder
-from orient_planner_pkg.recording.ros_types import import_message_class, qos_record, subscription_qos
+from orient_planner_pkg.recording.ros_types import (
+    import_message_class,
+    qos_record,
+    subscription_qos,
+)
 
 NODE_NAME = "cell_recorder"
 _COMPRESSIONS = ("none", "zstd", "lz4")
 _SERVICE_EVENT_STYLES = ("decodable", "rosbag2")
+_BURST = 256  # messages taken per callback beyond the first (Python executor only)
 
 
 def default_bag_path(now: datetime | None = None) -> Path:
@@ -71,6 +86,7 @@ class RecorderNode(Node):  # type: ignore[misc]
         self._recorder = QueuedRecorder(writer, p["queue_size"], p["flush_period_s"])
         self._recorder.start()
         self._depth: int = p["depth"]
+        self.executor_kind: str = p["executor"]
         self._exclude = re.compile(p["exclude_regex"]) if p["exclude_regex"] else None
         self._recorded: dict[str, Any] = {}
         self._lost = 0
@@ -100,32 +116,48 @@ class RecorderNode(Node):  # type: ignore[misc]
         self.declare_parameter(
             "chunk_size",
             768 * 1024,
-            desc("chunk size in bytes before a chunk is closed", integer_range=irange(1024, 1 << 26)),
+            desc(
+                "chunk size in bytes before a chunk is closed", integer_range=irange(1024, 1 << 26)
+            ),
         )
         self.declare_parameter(
             "split_size_bytes",
             0,
-            desc("start a new file after this many bytes; 0: never", integer_range=irange(0, 1 << 40)),
+            desc(
+                "start a new file after this many bytes; 0: never", integer_range=irange(0, 1 << 40)
+            ),
         )
         self.declare_parameter(
             "split_duration_s",
             0.0,
-            desc("start a new file after this many seconds; 0: never", floating_point_range=frange(0.0, 1e6)),
+            desc(
+                "start a new file after this many seconds; 0: never",
+                floating_point_range=frange(0.0, 1e6),
+            ),
         )
         self.declare_parameter(
             "discovery_period_s",
             0.2,
-            desc("seconds between graph scans for new topics", floating_point_range=frange(0.01, 60.0)),
+            desc(
+                "seconds between graph scans for new topics",
+                floating_point_range=frange(0.01, 60.0),
+            ),
         )
         self.declare_parameter(
             "queue_size",
             100_000,
-            desc("messages the writer queue holds before dropping", integer_range=irange(1, 10_000_000)),
+            desc(
+                "messages the writer queue holds before dropping",
+                integer_range=irange(1, 10_000_000),
+            ),
         )
         self.declare_parameter(
             "flush_period_s",
             0.5,
-            desc("longest time (s) data stays in an unflushed chunk", floating_point_range=frange(0.01, 60.0)),
+            desc(
+                "longest time (s) data stays in an unflushed chunk",
+                floating_point_range=frange(0.01, 60.0),
+            ),
         )
         self.declare_parameter(
             "depth",
@@ -139,9 +171,20 @@ class RecorderNode(Node):  # type: ignore[misc]
         )
         self.declare_parameter("exclude_regex", "", desc("topics matching this regex are skipped"))
         self.declare_parameter(
+            "executor",
+            "single",
+            desc(
+                "single: Python executor, DDS source times as publish times (default); "
+                "events: rclpy's C++ EventsExecutor, less CPU, publish time = receive time"
+            ),
+        )
+        self.declare_parameter(
             "status_period_s",
             5.0,
-            desc("seconds between drop reports in the log; 0: off", floating_point_range=frange(0.0, 3600.0)),
+            desc(
+                "seconds between drop reports in the log; 0: off",
+                floating_point_range=frange(0.0, 3600.0),
+            ),
         )
 
     def _params(self) -> dict[str, Any]:
@@ -158,10 +201,13 @@ class RecorderNode(Node):  # type: ignore[misc]
             "service_events",
             "exclude_regex",
             "status_period_s",
+            "executor",
         )
         values = {n: self.get_parameter(n).value for n in names}
         if values["compression"] not in _COMPRESSIONS:
             raise RecordingError(f"compression must be one of {_COMPRESSIONS}")
+        if values["executor"] not in ("events", "single"):
+            raise RecordingError("executor must be events or single")
         if values["service_events"] not in _SERVICE_EVENT_STYLES:
             raise RecordingError(f"service_events must be one of {_SERVICE_EVENT_STYLES}")
         try:
@@ -193,11 +239,13 @@ class RecorderNode(Node):  # type: ignore[misc]
             self._recorded[topic] = None
             return
         offered = tuple(qos_record(info.qos_profile) for info in publishers)
-        type_hash = next((str(i.topic_type_hash) for i in publishers if i.topic_type == type_name), "")
+        type_hash = next(
+            (str(i.topic_type_hash) for i in publishers if i.topic_type == type_name), ""
+        )
         self._recorder.add_topic(TopicSpec(topic, type_name, offered, type_hash))
         push = self._recorder.push
 
-        def on_message(data: bytes, info: dict[str, int]) -> None:
+        def on_message_with_info(data: bytes, info: dict[str, int]) -> None:
             received = info.get("received_timestamp") or time.time_ns()
             push(
                 topic,
@@ -206,6 +254,31 @@ class RecorderNode(Node):  # type: ignore[misc]
                 info.get("source_timestamp") or received,
                 info.get("publication_sequence_number", 0),
             )
+            # The Python executor takes one message per wait; take what else is already here
+            # (bounded) so a busy topic costs one wait per burst, not one per message.
+            sub = self._recorded.get(topic)
+            if sub is None:
+                return
+            with sub.handle:
+                for _ in range(_BURST):
+                    taken = sub.handle.take_message(msg_class, True)
+                    if taken is None:
+                        return
+                    more, extra = taken
+                    got = extra.get("received_timestamp") or time.time_ns()
+                    push(
+                        topic,
+                        more,
+                        got,
+                        extra.get("source_timestamp") or got,
+                        extra.get("publication_sequence_number", 0),
+                    )
+
+        def on_message(data: bytes) -> None:  # EventsExecutor: no message info in this rclpy
+            received = time.time_ns()
+            push(topic, data, received, received, 0)
+
+        callback = on_message if self.executor_kind == "events" else on_message_with_info
 
         def on_lost(event: QoSMessageLostInfo) -> None:
             self._lost += int(event.total_count_change)
@@ -214,14 +287,14 @@ class RecorderNode(Node):  # type: ignore[misc]
         try:
             kwargs["event_callbacks"] = SubscriptionEventCallbacks(message_lost=on_lost)
             self._recorded[topic] = self.create_subscription(
-                msg_class, topic, on_message, subscription_qos(offered, self._depth), **kwargs
+                msg_class, topic, callback, subscription_qos(offered, self._depth), **kwargs
             )
         except Exception:  # rmw without message-lost events: subscribe without them
             kwargs.pop("event_callbacks", None)
             self._recorded[topic] = self.create_subscription(
-                msg_class, topic, on_message, subscription_qos(offered, self._depth), **kwargs
+                msg_class, topic, callback, subscription_qos(offered, self._depth), **kwargs
             )
-        self.get_logger().debug(f"recording {topic} [{type_name}]")
+        self.get_logger().info(f"recording {topic} [{type_name}]")
 
     def _report(self) -> None:
         stats = self._recorder.stats()
@@ -254,6 +327,34 @@ class RecorderNode(Node):  # type: ignore[misc]
         }
 
 
+def _make_executor(kind: str) -> Any:
+    """The executor that spins the recorder: rclpy's C++ ``EventsExecutor`` (``"events"``, far
+    less overhead per message) or the pure-Python ``SingleThreadedExecutor`` (``"single"``)."""
+    if kind == "events":
+        from rclpy.experimental import EventsExecutor
+
+        return EventsExecutor()
+    return SingleThreadedExecutor()
+
+
+def _spin(executor: Any) -> None:
+    """Spin until SIGINT/SIGTERM shut the context down.
+
+    ``spin_once`` in a loop because ``EventsExecutor.spin()`` of this rclpy ignores SIGTERM. A
+    callback that was running when the signal arrived may fail on the now invalid context; that
+    is the normal end, not an error.
+    """
+    while rclpy.ok():
+        try:
+            executor.spin_once(timeout_sec=0.1)
+        except (KeyboardInterrupt, ExternalShutdownException):
+            return
+        except Exception:
+            if rclpy.ok():
+                raise
+            return
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Console entry point ``recorder``: record until SIGINT/SIGTERM, then print the summary."""
     rclpy.init(args=list(argv) if argv is not None else sys.argv)
@@ -261,12 +362,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     code = 0
     try:
         node = RecorderNode()
-        executor = SingleThreadedExecutor()
+        executor = _make_executor(node.executor_kind)
         executor.add_node(node)
-        try:
-            executor.spin()
-        except (KeyboardInterrupt, ExternalShutdownException):
-            pass
+        _spin(executor)
     except RecordingError as err:
         print(f"recorder: {err}", file=sys.stderr)
         code = 2

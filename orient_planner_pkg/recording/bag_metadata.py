@@ -25,9 +25,7 @@ INFINITE_NS = 9_223_372_036_854_775_807
 History = Literal["keep_last", "keep_all", "system_default", "unknown"]
 Reliability = Literal["reliable", "best_effort", "system_default", "best_available", "unknown"]
 Durability = Literal["volatile", "transient_local", "system_default", "best_available", "unknown"]
-Liveliness = Literal[
-    "automatic", "manual_by_topic", "system_default", "best_available", "unknown"
-]
+Liveliness = Literal["automatic", "manual_by_topic", "system_default", "best_available", "unknown"]
 
 _QOS_KEYS = (
     "history",

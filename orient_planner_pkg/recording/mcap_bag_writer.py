@@ -27,7 +27,7 @@ from orient_planner_pkg.recording.bag_metadata import (
     qos_profiles_yaml,
 )
 from orient_planner_pkg.recording.errors import BagWriteError
-from orient_planner_pkg.recording.msg_definitions import LocalDefinitionSource
+from orient_planner_pkg.recording.msg_definitions import LocalDefinitionSource, MessageDefinition
 
 Compression = Literal["none", "zstd", "lz4"]
 LIBRARY = "orient-cell recorder (python mcap)"
@@ -41,12 +41,14 @@ _COMPRESSION = {
 
 @dataclass(frozen=True)
 class TopicSpec:
-    """A topic to record: name, type (``pkg/msg/Type``), publishers' QoS and type hash."""
+    """A topic to record: name, type (``pkg/msg/Type``), publishers' QoS and type hash, and
+    optionally the schema to store (when copying a bag); normally it is looked up."""
 
     name: str
     type_name: str
     offered_qos_profiles: tuple[QosProfile, ...] = ()
     type_description_hash: str = ""
+    schema: MessageDefinition | None = None  # None: built from the installed interface files
 
     def metadata(self) -> TopicMetadata:
         """The rosbag2 topic metadata of this topic."""
@@ -172,7 +174,7 @@ class McapBagWriter:
         if writer is None or stream is None:
             return
         writer.add_metadata("rosbag2", {"serialized_metadata": self.metadata().serialized()})
-        writer.finish()
+        writer.finish()  # type: ignore[no-untyped-call]
         stream.flush()
         stream.close()
         self._writer = None
@@ -182,7 +184,7 @@ class McapBagWriter:
         writer = self._require_writer()
         schema_id = self._schemas.get(spec.type_name)
         if schema_id is None:
-            definition = self._definitions.full_text(spec.type_name)
+            definition = spec.schema or self._definitions.full_text(spec.type_name)
             schema_id = writer.register_schema(
                 name=spec.type_name,
                 encoding=definition.encoding,
@@ -288,7 +290,7 @@ class McapBagWriter:
     def flush(self) -> None:
         """Close the open chunk (if it holds messages) and flush the file to the OS."""
         if self._writer is not None and self._stream is not None:
-            self._writer.flush()
+            self._writer.flush()  # type: ignore[no-untyped-call]
             self._stream.flush()
 
     def metadata(self) -> BagMetadata:

@@ -41,7 +41,9 @@ _MSG_FIELD_TYPE = re.compile(r"(?:^|\n)\s*([a-zA-Z0-9_/]+)(?:\[[^\]]*\])?\s+")
 # Dependencies of .idl text ("foo_msgs/msg/Bar" in '#include "foo_msgs/msg/Bar.idl"').
 _IDL_INCLUDE = re.compile(r"(?:^|\n)#include\s+(?:\"|<)([a-zA-Z0-9_/]+)\.idl(?:\"|>)")
 # pkg/Type, pkg/msg/Type, pkg/srv/Type (and nested sub-directories), as rosbag2 accepts them.
-_PACKAGE_TYPENAME = re.compile(r"^([a-zA-Z0-9_]+)(?:/[a-zA-Z0-9_]+)*/(?:msg/|srv/)?([a-zA-Z0-9_]+)$")
+_PACKAGE_TYPENAME = re.compile(
+    r"^([a-zA-Z0-9_]+)(?:/[a-zA-Z0-9_]+)*/(?:msg/|srv/)?([a-zA-Z0-9_]+)$"
+)
 _PRIMITIVE_TYPES = frozenset(
     {
         "bool",

@@ -99,10 +99,12 @@ class QueuedRecorder:
     # -- writer thread -----------------------------------------------------------------------
 
     def _drain(self) -> int:
+        # At most what is queued now: a writer that drained until empty would hold the GIL for
+        # as long as messages keep arriving and starve the thread that takes them from DDS.
         count = 0
         queue = self._queue
         writer = self._writer
-        while queue:
+        for _ in range(len(queue)):
             item = queue.popleft()
             try:
                 if isinstance(item, TopicSpec):
@@ -124,14 +126,14 @@ class QueuedRecorder:
             while not self._stop.is_set():
                 if self._drain():
                     dirty = True
-                else:
-                    time.sleep(self._idle_sleep_s)
+                time.sleep(self._idle_sleep_s)
                 now = time.monotonic()
                 if dirty and now - last_flush >= self._flush_period_s:
                     self._writer.flush()
                     last_flush = now
                     dirty = False
-            self._drain()
+            while self._drain():
+                pass
         except BaseException as err:  # reported by stop(); the thread must not die silently
             self._failure = err
         finally:

@@ -80,10 +80,8 @@ def subscription_qos(offered: Sequence[QosProfile], depth: int) -> QoSProfile:
         all_reliable = all(p.reliability == "reliable" for p in offered)
         all_latched = all(p.durability == "transient_local" for p in offered)
         reliability = ReliabilityPolicy.RELIABLE if all_reliable else ReliabilityPolicy.BEST_EFFORT
-        durability = (
-            DurabilityPolicy.TRANSIENT_LOCAL if all_latched else DurabilityPolicy.VOLATILE
-        )
-    return QoSProfile(
+        durability = DurabilityPolicy.TRANSIENT_LOCAL if all_latched else DurabilityPolicy.VOLATILE
+    return QoSProfile(  # type: ignore[no-untyped-call]
         history=HistoryPolicy.KEEP_LAST,
         depth=depth,
         reliability=reliability,
@@ -109,11 +107,11 @@ def replay_qos(offered: Sequence[QosProfile]) -> QoSProfile:
             "transient_local": DurabilityPolicy.TRANSIENT_LOCAL,
         }.get(first.durability, DurabilityPolicy.VOLATILE)
         depth = first.depth if first.history == "keep_last" and first.depth > 0 else 10
-        return QoSProfile(
+        return QoSProfile(  # type: ignore[no-untyped-call]
             history=HistoryPolicy.KEEP_LAST,
             depth=max(depth, 10),
             reliability=reliability,
             durability=durability,
             liveliness=LivelinessPolicy.AUTOMATIC,
         )
-    return QoSProfile(depth=10)
+    return QoSProfile(depth=10)  # type: ignore[no-untyped-call]

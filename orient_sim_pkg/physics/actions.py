@@ -10,14 +10,17 @@ below the table → ``part_left_jaws``.
   way → ``jaw_hit_part``. On arrival the wrist is set exactly on the target.
 - :func:`close`: float joint free, both jaws closing at ``jaw_speed`` with force ``jaw_force``;
   done when both jaws touch the part and over ``settle_time`` the gap changed by less than
-  ``settle_gap_tol`` and the part's yaw by less than ``settle_yaw_tol``. The gap falling below
+  ``settle_gap_tol`` and the part's yaw by less than ``settle_yaw_tol``; then the float is put
+  back on the jaws' midpoint (:meth:`FeederWorld.balance_jaws`). The gap falling below
   ``MIN_GAP`` → ``nothing_between_jaws``.
-- :func:`open_jaws`: float locked, both jaws open to ``open_half`` at ``open_speed``; then the
+- :func:`open_jaws`: float locked, both jaws open symmetrically about their midpoint to
+  ``open_half`` at ``open_speed``; then the
   wrist is moved onto the jaws' midpoint (push and float back to 0) without moving the jaws —
   the robot re-centring on where it let go of the part, which it knows from its own joints.
 - :func:`push`: float locked, jaws held, the wrist's push joint moves by ``distance`` at
   ``push_speed`` (the jaw on the (sin α, −cos α) side leads into the part).
-- :func:`retract`: float locked, jaws holding their grip, the push joint moves back to 0.
+- :func:`retract`: float locked, jaws holding their grip, the push joint moves back to 0 at
+  ``retract_speed``.
 """
 
 from __future__ import annotations
@@ -55,7 +58,7 @@ class _Run:
         self.settings: SimSettings = world.settings
         self.monitor = monitor
         self.steps = 0
-        self.limit = int(math.ceil(self.settings.action_timeout / self.settings.time_step))
+        self.limit = math.ceil(self.settings.action_timeout / self.settings.time_step)
 
     @property
     def time(self) -> float:
@@ -148,7 +151,7 @@ def close(world: FeederWorld, monitor: StepMonitor | None = None) -> ActionOutco
     world.motor_velocity(LINK_FLOAT, 0.0, force=0.0)
     for link in (LINK_JAW_A, LINK_JAW_B):
         world.motor_velocity(link, -s.jaw_speed, force=s.jaw_force)
-    window = max(2, int(round(s.settle_time / (CHECK_EVERY * s.time_step))))
+    window = max(2, round(s.settle_time / (CHECK_EVERY * s.time_step)))
     samples: deque[tuple[float, float]] = deque(maxlen=window)
     last_yaw = world.part_pose().yaw
     unwrapped = last_yaw
@@ -173,7 +176,9 @@ def close(world: FeederWorld, monitor: StepMonitor | None = None) -> ActionOutco
         if len(samples) == window:
             gaps = [g for g, _ in samples]
             yaws = [y for _, y in samples]
-            if max(gaps) - min(gaps) < s.settle_gap_tol and max(yaws) - min(yaws) < s.settle_yaw_tol:
+            still_gap = max(gaps) - min(gaps) < s.settle_gap_tol
+            if still_gap and max(yaws) - min(yaws) < s.settle_yaw_tol:
+                world.balance_jaws()
                 return run.outcome()
 
 
@@ -183,6 +188,7 @@ def open_jaws(
     """Open both jaws to ``open_half`` (m each side), then centre the wrist on the jaws."""
     s = world.settings
     run = _Run(world, monitor)
+    world.balance_jaws()
     _hold_wrist(world)
     _lock_float(world)
     for link in (LINK_JAW_A, LINK_JAW_B):
@@ -231,7 +237,7 @@ def retract(world: FeederWorld, monitor: StepMonitor | None = None) -> ActionOut
     _hold_wrist(world)
     _lock_float(world)
     _hold_jaws(world, s.jaw_force)
-    world.motor_position(LINK_PUSH, 0.0, max_velocity=s.push_speed, force=HOLD_FORCE)
+    world.motor_position(LINK_PUSH, 0.0, max_velocity=s.retract_speed, force=HOLD_FORCE)
     while True:
         fault = run.step()
         if fault is not None:
@@ -246,9 +252,8 @@ def settle(world: FeederWorld, duration: float) -> ActionOutcome:
     _hold_wrist(world)
     _lock_float(world)
     _hold_jaws(world, HOLD_FORCE)
-    for _ in range(max(1, int(round(duration / world.settings.time_step)))):
+    for _ in range(max(1, round(duration / world.settings.time_step))):
         fault = run.step()
         if fault is not None:
             return run.outcome(fault)
     return run.outcome(check_part(world))
-

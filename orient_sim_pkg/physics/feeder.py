@@ -11,6 +11,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+
 from orient_msgs_json import Part
 
 from ..backend import ActionOutcome, Fault, GripperReadings, StepMonitor
@@ -20,6 +21,11 @@ from .part_body import PartBody, part_body
 from .settings import SimSettings
 from .world import FeederWorld, JawBox, Pose
 
+OPEN_MARGIN = 1.5
+"""Extra opening per side, in part radii. After a squeeze the wrist is centred on the jaws'
+midpoint, up to half a radius from the centre of mass, and a push can slide the part along the
+jaws by up to about a radius (measured: 0.07 m for the 4-gon, radius 0.068 m); the wrist then
+turns about a point that far from the part."""
 SETTLE_AFTER_RESET = 0.1
 """Simulated time (s) a placed part gets to come to rest on the table."""
 
@@ -105,9 +111,9 @@ class FeederSim:
         """Place ``part`` with its frame at ``yaw`` (rad) and ``position`` (m, world); either
         missing is drawn from ``seed`` (yaw uniform in [0, 2π); the centre of mass uniform in a
         disc of radius ``random_offset`` about the wrist). The gripper is put at the origin,
-        jaw angle 0, jaws open just wide enough for the part to turn freely between them
-        (its radius about the centre of mass plus the centre's distance from the wrist plus
-        ``jaw_clearance`` on each side).
+        jaw angle 0, jaws open wide enough for the part to turn freely between them for the
+        whole episode: on each side, the centre of mass's distance from the wrist plus
+        1 + ``OPEN_MARGIN`` part radii (about the centre of mass) plus ``jaw_clearance``.
 
         Raises:
             PartError: the part document cannot be simulated.
@@ -144,7 +150,7 @@ class FeederSim:
                 self._world.close()
             self._world = FeederWorld(s, gui=self._gui)
         world = self._world
-        self._open_half = reach + s.jaw_clearance
+        self._open_half = reach + OPEN_MARGIN * body.radius + s.jaw_clearance
         world.set_part(body)
         world.set_gripper(wrist=(0.0, 0.0), yaw=0.0, push=0.0, flt=0.0, jaw=self._open_half)
         world.place_part(yaw, position)

@@ -13,8 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-from orient_msgs_json import Part
 
+from orient_msgs_json import Part
 from orient_planner_pkg.core.errors import OrientError
 from orient_planner_pkg.core.part import make_part
 

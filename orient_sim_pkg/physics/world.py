@@ -96,7 +96,7 @@ class FeederWorld:
 
     def __init__(self, settings: SimSettings, *, gui: bool = False) -> None:
         self.settings = settings
-        self._client = pb.connect(pb.GUI if gui else pb.DIRECT)
+        self._client: int = int(pb.connect(pb.GUI if gui else pb.DIRECT))
         if self._client < 0:
             raise SimulatorClosedError("could not start a pybullet client")
         self._part: int | None = None
@@ -180,9 +180,7 @@ class FeederWorld:
         )
         carriage_inertia = (1e-4, 1e-4, 1e-4)
         for link in (LINK_YAW, LINK_PUSH, LINK_FLOAT):
-            pb.changeDynamics(
-                body, link, localInertiaDiagonal=carriage_inertia, physicsClientId=c
-            )
+            pb.changeDynamics(body, link, localInertiaDiagonal=carriage_inertia, physicsClientId=c)
         jaw_friction = s.jaw_friction / s.table_friction
         for link in (LINK_JAW_A, LINK_JAW_B):
             pb.changeDynamics(
@@ -393,6 +391,19 @@ class FeederWorld:
         for link, value in zip(range(5), (yaw, push, flt, jaw, jaw), strict=True):
             pb.resetJointState(self._gripper, link, value, 0.0, physicsClientId=c)
 
+    def balance_jaws(self) -> None:
+        """Re-express the jaws with equal openings about the float (faces unmoved, at rest).
+
+        With both jaws on the part and the float free, float and jaw openings are redundant
+        (float + δ, jaw A + δ, jaw B − δ is the same pair of faces) and drift apart; this puts
+        the float back on the jaws' midpoint."""
+        c = self._check()
+        _, _, flt, qa, qb = self.joint_positions()
+        half = (qa + qb) / 2.0
+        pb.resetJointState(self._gripper, LINK_FLOAT, flt + (qb - qa) / 2.0, 0.0, physicsClientId=c)
+        for link in (LINK_JAW_A, LINK_JAW_B):
+            pb.resetJointState(self._gripper, link, half, 0.0, physicsClientId=c)
+
     def snap_joint(self, link: int, value: float) -> None:
         """Set one joint to ``value`` at rest (used to land the wrist exactly on target)."""
         pb.resetJointState(self._gripper, link, value, 0.0, physicsClientId=self._check())
@@ -421,7 +432,6 @@ class FeederWorld:
             force=force,
             physicsClientId=self._check(),
         )
-
 
 
 def _prism_triangles(n: int) -> list[int]:

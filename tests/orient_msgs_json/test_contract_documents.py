@@ -187,3 +187,46 @@ def test_part_converts_its_units_to_metres() -> None:
     assert part.vertices_m()[1] == pytest.approx((0.0508, 0.0))
     assert part.center_of_mass_m() == pytest.approx((0.0127, 0.00635))
     assert c.Part.from_dict({"vertices": [[0, 0], [1, 0], [0, 1]]}).units == "mm"
+
+
+def _ellipse(n: int) -> list[list[float]]:
+    return [
+        [50 * math.cos(2 * math.pi * k / n), 30 * math.sin(2 * math.pi * k / n)] for k in range(n)
+    ]
+
+
+@pytest.mark.parametrize(
+    ("bad", "pointer", "code"),
+    [
+        ("x", "/part/vertices/700/1", "invalid_document"),
+        (True, "/part/vertices/700/1", "invalid_document"),
+        (None, "/part/vertices/700/1", "invalid_document"),
+        (math.inf, "/part/vertices/700/1", "non_finite"),
+    ],
+)
+def test_a_bad_coordinate_deep_in_a_large_outline_is_named_exactly(
+    bad: Any, pointer: str, code: str
+) -> None:
+    vertices: list[Any] = _ellipse(1000)
+    assert c.PlanRequest.from_dict(_req(vertices=vertices)).part.vertices[700] == tuple(
+        vertices[700]
+    )
+    vertices[700] = [vertices[700][0], bad]
+    with pytest.raises(c.ContractError) as info:
+        c.PlanRequest.from_dict(_req(vertices=vertices))
+    assert (info.value.pointer, info.value.code) == (pointer, code)
+
+
+def test_a_short_point_deep_in_a_large_outline_is_named_exactly() -> None:
+    vertices: list[Any] = _ellipse(1000)
+    vertices[999] = [1.0]
+    with pytest.raises(c.InvalidDocumentError) as info:
+        c.PlanRequest.from_json(json.dumps(_req(vertices=vertices)))
+    assert info.value.pointer == "/part/vertices/999"
+
+
+def test_a_number_too_large_for_a_double_in_json_text_is_non_finite() -> None:
+    text = json.dumps(_req(vertices=_ellipse(100))).replace("50.0", "5e400", 1)
+    with pytest.raises(c.NonFiniteNumberError) as info:
+        c.PlanRequest.from_json(text)
+    assert info.value.pointer == "/part/vertices/0/0"

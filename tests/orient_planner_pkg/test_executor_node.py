@@ -64,8 +64,8 @@ def _cell(
         )
         executor.wait_for_output("gripper_executor ready", START_TIMEOUT)
         yield executor, log
-        assert executor.stop() == 0, executor.output()
-        assert gripper.stop() == 0, gripper.output()
+        assert executor.stop() == 0, executor.log_path.read_text()
+        assert gripper.stop() == 0, gripper.log_path.read_text()
 
 
 class _Client:
@@ -154,7 +154,12 @@ def test_a_gripper_that_goes_silent_mid_plan_gives_a_timeout_at_that_step(
 ) -> None:
     plan = _plan("squeeze", [0.0, 0.7, 1.4], [0.1, 0.1 + math.pi])
     with (
-        _cell(ros_domain, tmp_path, ["--freeze-after-ops", "3"], {"command_timeout": 1.0}) as (
+        _cell(
+            ros_domain,
+            tmp_path,
+            ["--freeze-after-ops", "3"],
+            {"command_timeout": 1.0, "state_timeout": 1.0},
+        ) as (
             executor,
             _log,
         ),
@@ -171,10 +176,29 @@ def test_a_gripper_that_goes_silent_mid_plan_gives_a_timeout_at_that_step(
         assert result["steps_done"] == 1
         assert result["message"].startswith("failed at step 2: timeout")
         assert elapsed < 1.0 + 5.0
-        # the executor survives and still answers
+        # the executor survives and still answers: no fresh state from the silent gripper
         success, again = client.run({"schema_version": 1, "plan": plan})
         assert success and again["ok"] is False and again["reason"] == "timeout"
+        assert again["failed_step"] == 1 and "no fresh gripper state" in again["message"]
         assert executor.proc.poll() is None
+
+
+def test_a_gripper_fault_fails_the_plan_at_that_step_with_reason_fault(
+    ros_domain: int, tmp_path: Path
+) -> None:
+    plan = _plan("push_grasp", [0.0, 1.0], [0.3])
+    with (
+        _cell(ros_domain, tmp_path, ["--fault-on-op", "6"], {"command_timeout": 3.0}),
+        ros_node("test_client", ros_domain) as node,
+    ):
+        client = _Client(node)
+        start = time.monotonic()
+        success, result = client.run({"schema_version": 1, "plan": plan})
+        assert success, result
+        assert result["ok"] is False and result["reason"] == "fault", result
+        assert result["failed_step"] == 2  # ops 1-4 are step 1; op 6 is step 2's close
+        assert "jaw_hit_part" in result["message"]
+        assert time.monotonic() - start < 3.0  # the fault ends the wait, not the timeout
 
 
 def test_cancel_stops_the_plan_between_commands_and_the_next_plan_runs(

@@ -4,7 +4,8 @@ enforces the contract's rules (rotate only with the jaws open, rising seq, one c
 time → phase ``fault``) and appends every command it receives to a JSON-lines log.
 
 Run: ``python fake_gripper.py LOG_PATH [--op-time S] [--rotate-speed RAD_PER_S]
-[--freeze-after-ops N]`` (freeze: stop answering and publishing after N ops, like a dead peer).
+[--freeze-after-ops N] [--fault-on-op N]`` (freeze: stop answering and publishing after N ops,
+like a dead peer; fault: the N-th op received ends in phase ``fault``, like a jammed jaw).
 """
 
 from __future__ import annotations
@@ -28,12 +29,16 @@ BUSY = {"close": "closing", "open": "opening", "push": "pushing", "retract": "re
 
 
 class FakeGripper(Node):
-    def __init__(self, log_path: str, op_time: float, speed: float, freeze_after: int) -> None:
+    def __init__(
+        self, log_path: str, op_time: float, speed: float, freeze_after: int, fault_on: int
+    ) -> None:
         super().__init__("fake_gripper")
         self._log = open(log_path, "a", encoding="utf-8")  # noqa: SIM115
         self._op_time = op_time
         self._speed = speed
         self._freeze_after = freeze_after
+        self._fault_on = fault_on
+        self._received_ops = 0
         self._ops = 0
         self._frozen = False
         self.seq = 0
@@ -73,7 +78,10 @@ class FakeGripper(Node):
             return
         cmd = from_string_msg(msg, GripperCommand)
         self._record({"kind": "command", "seq": cmd.seq, "op": cmd.op})
-        if self._busy_op is not None or self.phase == "rotating":
+        self._received_ops += 1
+        if self._received_ops == self._fault_on:
+            self._set_fault(f"jaw_hit_part: seq {cmd.seq} {cmd.op} jammed")
+        elif self._busy_op is not None or self.phase == "rotating":
             self._set_fault(f"seq {cmd.seq} while busy")
         elif cmd.seq <= self.seq:
             self._set_fault(f"seq {cmd.seq} not above {self.seq}")
@@ -126,9 +134,12 @@ def main() -> int:
     parser.add_argument("--op-time", type=float, default=0.05)
     parser.add_argument("--rotate-speed", type=float, default=20.0)
     parser.add_argument("--freeze-after-ops", type=int, default=0)
+    parser.add_argument("--fault-on-op", type=int, default=0)
     args = parser.parse_args()
     rclpy.init()
-    node = FakeGripper(args.log, args.op_time, args.rotate_speed, args.freeze_after_ops)
+    node = FakeGripper(
+        args.log, args.op_time, args.rotate_speed, args.freeze_after_ops, args.fault_on_op
+    )
     try:
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):

@@ -59,9 +59,7 @@ def marker_array(i: int, stamp: Any, markers: int) -> MarkerArray:
         m.scale.x = 0.002
         m.color.a = 1.0
         m.lifetime = DurationMsg(sec=1)
-        m.points = [
-            Point(x=math.cos(t / 8.0 + i), y=math.sin(t / 8.0), z=0.0) for t in range(50)
-        ]
+        m.points = [Point(x=math.cos(t / 8.0 + i), y=math.sin(t / 8.0), z=0.0) for t in range(50)]
         out.markers.append(m)
     return out
 
@@ -135,23 +133,31 @@ def main(argv: list[str]) -> int:
                     return 3
                 time.sleep(0.02)
         if args.rate_hz > 0.0:
-            period = 1.0 / args.rate_hz
+            # Paced in small bursts: publish whatever is due, then sleep 1 ms. One message object
+            # is reused (only its stamp and first value change) so the publisher keeps up.
             start = time.monotonic()
             i = 0
             topic = next(iter(pubs))
             pub = pubs[topic]
-            while time.monotonic() - start < args.duration_s:
-                stamp = node.get_clock().now().to_msg()
-                if args.only_markers:
-                    pub.publish(marker_array(i, stamp, args.markers))
-                else:
-                    pub.publish(joint_state(i, stamp))
-                i += 1
-                target = start + i * period
-                delay = target - time.monotonic()
-                if delay > 0:
-                    time.sleep(delay)
+            template = (
+                marker_array(0, node.get_clock().now().to_msg(), args.markers)
+                if args.only_markers
+                else joint_state(0, node.get_clock().now().to_msg())
+            )
+            total = int(args.rate_hz * args.duration_s)
+            while i < total:
+                due = min(total, int((time.monotonic() - start) * args.rate_hz) + 1)
+                while i < due:
+                    if args.only_markers:
+                        template.markers[0].id = i
+                    else:
+                        template.header.stamp.nanosec = i % 1_000_000_000
+                        template.position[0] = 0.01 * i
+                    pub.publish(template)
+                    i += 1
+                time.sleep(0.001)
             sent[topic] = i
+            sent["seconds"] = time.monotonic() - start  # type: ignore[assignment]
         else:
             for i in range(args.count):
                 stamp = node.get_clock().now().to_msg()
@@ -188,7 +194,9 @@ def main(argv: list[str]) -> int:
                     print("NO SERVICE", flush=True)
                     return 4
                 for k in range(calls):
-                    future = client.call_async(AddDiagnostics.Request(load_namespace=f'{{"k":{k}}}'))
+                    future = client.call_async(
+                        AddDiagnostics.Request(load_namespace=f'{{"k":{k}}}')
+                    )
                     end = time.monotonic() + 10.0
                     while not future.done() and time.monotonic() < end:
                         time.sleep(0.01)

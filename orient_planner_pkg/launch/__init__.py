@@ -1,0 +1,1 @@
+"""Bringing the cell up and running jobs on it: child-process supervision, readiness, trials."""

@@ -1,0 +1,23 @@
+"""Error root of the launch package."""
+
+from __future__ import annotations
+
+
+class LaunchError(Exception):
+    """Root of every error raised by ``orient_planner_pkg.launch``."""
+
+
+class ChildExitedError(LaunchError):
+    """A child process ended while it was expected to run (the message holds its log tail)."""
+
+
+class NotReadyError(LaunchError):
+    """The cell's services did not answer within the bounded wait."""
+
+
+class CellCallError(LaunchError):
+    """A call to one of the cell's services failed or timed out."""
+
+
+class PartFileError(LaunchError):
+    """A part file could not be found, read or validated."""

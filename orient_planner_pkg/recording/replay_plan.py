@@ -1,0 +1,63 @@
+"""Which recorded messages a replay publishes, and when. Pure.
+
+By default a replay leaves out ``/_service_event`` topics, ``/rosout`` and ``/parameter_events``
+(records of what nodes did, not inputs to them; ``rosbag2 play`` also needs an opt-in for service
+events); naming a topic in ``topics`` includes it anyway.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+from orient_planner_pkg.recording.bag_reader import Bag, RawMessage
+from orient_planner_pkg.recording.errors import RecordingError
+
+NOT_REPLAYED_BY_DEFAULT = ("/rosout", "/parameter_events")
+
+
+def replayed_by_default(topic: str) -> bool:
+    """Whether a replay without ``--topics`` publishes ``topic``."""
+    return not topic.endswith("/_service_event") and topic not in NOT_REPLAYED_BY_DEFAULT
+
+
+@dataclass(frozen=True)
+class ScheduledMessage:
+    """A message and its publish time, in seconds after the replay starts."""
+
+    offset_s: float
+    message: RawMessage
+
+
+def schedule(
+    bag: Bag,
+    rate: float = 1.0,
+    topics: Iterable[str] | None = None,
+    start_s: float | None = None,
+    end_s: float | None = None,
+) -> list[ScheduledMessage]:
+    """Messages to publish, in log-time order, with their original spacing divided by ``rate``.
+
+    ``start_s`` / ``end_s`` are seconds from the bag start (inclusive); the first chosen message
+    is published at offset 0.
+
+    Raises:
+        RecordingError: ``rate`` is not positive, or a named topic is not in the bag.
+    """
+    if not rate > 0.0:
+        raise RecordingError(f"rate must be positive, got {rate}")
+    if topics is not None:
+        wanted = list(topics)
+        missing = [t for t in wanted if t not in bag.topics]
+        if missing:
+            raise RecordingError(f"not in the bag: {', '.join(missing)}")
+    else:
+        wanted = [t for t in bag.topics if replayed_by_default(t)]
+    t0 = bag.start_ns
+    lo = None if start_s is None else t0 + int(start_s * 1e9)
+    hi = None if end_s is None else t0 + int(end_s * 1e9)
+    chosen = bag.select(wanted, lo, hi)
+    if not chosen:
+        return []
+    first = chosen[0].log_time_ns
+    return [ScheduledMessage((m.log_time_ns - first) / 1e9 / rate, m) for m in chosen]

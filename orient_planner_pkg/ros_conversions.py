@@ -1,0 +1,66 @@
+"""The one place orient_planner_pkg converts core types to and from ROS messages.
+
+Functions here are independent of each other (the planner and the executor nodes each add
+their own); none plans or validates. Lengths on ROS messages are metres, angles radians.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+from geometry_msgs.msg import Point32, PolygonStamped
+
+from orient_msgs_json import PlanResponse
+
+from .core import Plan
+
+#: Frame of a part's own outline (the part frame of CONVENTIONS.md).
+PART_FRAME = "part"
+
+
+def polygon_stamped(
+    points_m: Sequence[tuple[float, float]], frame_id: str, stamp: Any
+) -> PolygonStamped:
+    """A ``geometry_msgs/msg/PolygonStamped`` of planar points (m) at z = 0.
+
+    ``stamp`` is a ``builtin_interfaces/msg/Time`` (e.g. ``node.get_clock().now().to_msg()``).
+    """
+    msg = PolygonStamped()
+    msg.header.frame_id = frame_id
+    msg.header.stamp = stamp
+    msg.polygon.points = [Point32(x=float(x), y=float(y), z=0.0) for x, y in points_m]
+    return msg
+
+
+def hull_outline_msg(
+    plan: Plan, metres_per_unit: float, stamp: Any, frame_id: str = PART_FRAME
+) -> PolygonStamped:
+    """The plan's convex hull (part frame, part units) as a PolygonStamped in metres."""
+    k = float(metres_per_unit)
+    return polygon_stamped([(x * k, y * k) for x, y in plan.hull], frame_id, stamp)
+
+
+def plan_from_response(response: PlanResponse) -> Plan:
+    """The core ``Plan`` a PlanResponse document carries.
+
+    Raises the core's ``InvalidShapeError`` if the document is not a plan.
+    """
+    return Plan.from_dict(dict(response.plan))
+
+
+def yaw_from_quaternion(x: float, y: float, z: float, w: float) -> float:
+    """Rotation about the world z axis (rad, in (−π, π]) of a unit quaternion (x, y, z, w).
+
+    Used by the cell's trial job to read the simulator's ground truth on ``/part/pose``
+    (the executor never reads it).
+    """
+    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+
+
+def pose_yaw(msg: Any) -> float:
+    """Yaw (rad, world) of a ``geometry_msgs/msg/PoseStamped`` or ``Pose``."""
+    pose = getattr(msg, "pose", msg)
+    q = pose.orientation
+    return yaw_from_quaternion(q.x, q.y, q.z, q.w)

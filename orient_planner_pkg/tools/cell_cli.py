@@ -1,0 +1,306 @@
+"""``orient-cell``: bring the cell up, or run the orienting job on it.
+
+    orient-cell up [--no-sim] [--bag PATH | --no-bag]
+    orient-cell run --part PART --action squeeze|push-grasp --trials N --seed S [--json]
+                    [--bag PATH | --no-bag]
+
+``PART`` is a part file or the name of a shipped part (``rectangle``, ``fourgon``, ``house``…).
+``up`` runs until Ctrl-C or SIGTERM, then stops every child (bounded waits, no orphans).
+Both record every topic into ``bags/<UTC time>.mcap`` (``--bag PATH`` chooses the file,
+``--no-bag`` turns it off); ``run``'s summary names the bag.
+``run`` uses a cell already answering on the domain, or starts one for the job. With
+``--json`` stdout holds exactly one JSON document; progress and logs go to stderr.
+
+Exit codes: 0 ok (``run``: every trial within 2°), 1 ``run``: some trial missed / ``up``: a
+child died, 2 the cell could not be started or a call failed, 130 interrupted.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import signal
+import sys
+import threading
+import time
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from types import FrameType
+from typing import Any
+
+from orient_msgs_json import ContractError, Part
+from orient_planner_pkg.execution.errors import InvalidActionError
+from orient_planner_pkg.execution.sequence import normalize_action
+from orient_planner_pkg.launch.cell import (
+    cell_session,
+    default_children,
+    default_log_dir,
+    domain_from_env,
+)
+from orient_planner_pkg.launch.errors import LaunchError, PartFileError
+from orient_planner_pkg.launch.process_group import ChildSpec
+from orient_planner_pkg.launch.trials import (
+    RunSummary,
+    format_progress,
+    format_table,
+    run_trials,
+)
+from orient_planner_pkg.recording.cell_recording import (
+    default_bag_path,
+    recorder_child,
+    recording,
+)
+
+EXIT_OK, EXIT_FAILED, EXIT_SETUP, EXIT_INTERRUPTED = 0, 1, 2, 130
+
+
+class Interrupted(Exception):
+    """SIGINT or SIGTERM arrived; raised in the main thread so cleanups run."""
+
+
+def _log(text: str) -> None:
+    print(f"orient-cell: {text}", file=sys.stderr, flush=True)
+
+
+def install_signal_handlers() -> threading.Event:
+    """SIGINT/SIGTERM raise :class:`Interrupted` once (further signals are ignored, so the
+    bounded cleanup cannot be cut short); the returned event is set too."""
+    stopping = threading.Event()
+
+    def handler(signum: int, _frame: FrameType | None) -> None:
+        if stopping.is_set():
+            return
+        stopping.set()
+        raise Interrupted(signal.Signals(signum).name)
+
+    signal.signal(signal.SIGINT, handler)
+    signal.signal(signal.SIGTERM, handler)
+    return stopping
+
+
+def load_part(spec: str) -> Part:
+    """A part file path or a shipped part's name, as a validated Part document.
+
+    Raises:
+        PartFileError: missing, unreadable or invalid.
+    """
+    from orient_planner_pkg.parts import resolve_part
+
+    try:
+        doc = resolve_part(spec).to_dict()
+        return Part.from_dict(doc)
+    except (ContractError, ValueError) as err:
+        raise PartFileError(f"part {spec!r}: {err}") from err
+
+
+# -- hooks for optional children (e.g. a recorder) --------------------------------------------
+
+
+def extra_children(args: argparse.Namespace) -> list[ChildSpec]:
+    """Children beyond planner/executor/simulator that ``args`` ask for: the recorder."""
+    bag = bag_path(args)
+    return [] if bag is None else [recorder_child(bag)]
+
+
+def bag_path(args: argparse.Namespace) -> str | None:
+    """The recording the job writes, for the JSON summary's ``bag`` (None: ``--no-bag``).
+
+    ``--bag PATH``, else ``bags/<UTC timestamp>.mcap``, chosen once per invocation.
+    """
+    if getattr(args, "no_bag", False):
+        return None
+    if getattr(args, "bag_resolved", None) is None:
+        args.bag_resolved = str(args.bag) if getattr(args, "bag", None) else str(default_bag_path())
+    return str(args.bag_resolved)
+
+
+def add_extra_options(parser: argparse.ArgumentParser) -> None:
+    """Options for optional children, shared by ``up`` and ``run``: recording."""
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument(
+        "--bag",
+        metavar="PATH",
+        help="record every topic into this MCAP file (default bags/<UTC time>.mcap)",
+    )
+    group.add_argument("--no-bag", action="store_true", help="do not record")
+
+
+# -- commands ---------------------------------------------------------------------------------
+
+
+def _children(args: argparse.Namespace, sim: bool) -> list[ChildSpec]:
+    return default_children(sim=sim, extra=extra_children(args))
+
+
+def cmd_up(args: argparse.Namespace) -> int:
+    """Start the cell and keep it up until a signal; returns the exit code."""
+    stopping = install_signal_handlers()
+    log_dir = Path(args.log_dir) if args.log_dir else default_log_dir()
+    try:
+        with (
+            cell_session(
+                args.domain_id,
+                _children(args, sim=not args.no_sim),
+                log_dir,
+                ready_timeout=args.ready_timeout,
+                reuse=False,
+                refuse_running=not args.force,
+                log=_log,
+            ) as session,
+            recording(bag_path(args), session.group, args.domain_id, log_dir, _log, wait_s=0),
+        ):
+            group = session.group
+            if group is None:  # reuse=False always starts
+                raise LaunchError("no process group")
+            pids = ", ".join(f"{n}={p}" for n, p in group.pids.items())
+            _log(f"cell up on ROS_DOMAIN_ID={args.domain_id} ({pids}); Ctrl-C to stop")
+            while not stopping.is_set():
+                gone = group.exited()
+                if gone:
+                    name, code = gone[0]
+                    _log(f"{name} exited with code {code}; stopping the cell")
+                    return EXIT_FAILED
+                time.sleep(0.2)
+    except Interrupted as sig:
+        _log(f"{sig}: cell stopped")
+        return EXIT_OK
+    except LaunchError as err:
+        _log(f"cannot bring the cell up: {err}")
+        return EXIT_SETUP
+    return EXIT_OK
+
+
+def execute_job(
+    args: argparse.Namespace,
+    progress: Callable[[str], None] = _log,
+) -> RunSummary:
+    """The ``run`` job (cell up or reused, plan, trials); raises LaunchError subclasses."""
+    part = load_part(args.part)
+    action = normalize_action(args.action)
+    log_dir = Path(args.log_dir) if args.log_dir else default_log_dir()
+    start = time.monotonic()
+    with (
+        cell_session(
+            args.domain_id,
+            _children(args, sim=True),
+            log_dir,
+            ready_timeout=args.ready_timeout,
+            reuse=not args.no_reuse,
+            log=progress,
+        ) as session,
+        recording(bag_path(args), session.group, args.domain_id, log_dir, progress),
+    ):
+        plan = session.client.plan(part, action)
+        angles = ", ".join(f"{a:.4f}" for a in plan.jaw_angles)
+        progress(f"plan for {part.name or args.part} ({action}): [{angles}] rad")
+        records = run_trials(
+            session.client,
+            part,
+            plan,
+            args.trials,
+            args.seed,
+            lambda i, n, r: progress(format_progress(i, n, r)),
+        )
+    return RunSummary(
+        part=part.to_dict(),
+        action=action,
+        plan=plan,
+        trials=records,
+        wall_time_s=time.monotonic() - start,
+        bag=bag_path(args),
+    )
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    """Run the job and print a table or one JSON document; returns the exit code."""
+    install_signal_handlers()
+    try:
+        summary = execute_job(args)
+    except Interrupted as sig:
+        _log(f"{sig}: job stopped")
+        return EXIT_INTERRUPTED
+    except (LaunchError, InvalidActionError) as err:
+        _log(f"run failed: {err}")
+        return EXIT_SETUP
+    if args.json:
+        print(json.dumps(summary.to_dict(), allow_nan=False), flush=True)
+    else:
+        print(format_table(summary), flush=True)
+    return EXIT_OK if all(t.ok for t in summary.trials) else EXIT_FAILED
+
+
+# -- parser -----------------------------------------------------------------------------------
+
+
+def _positive_int(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be ≥ 1, got {value}")
+    return value
+
+
+def _action(text: str) -> str:
+    try:
+        return normalize_action(text)
+    except InvalidActionError as err:
+        raise argparse.ArgumentTypeError(str(err)) from err
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The ``orient-cell`` argument parser."""
+    parser = argparse.ArgumentParser(prog="orient-cell", description=__doc__.split("\n\n")[0])
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument(
+        "--domain-id",
+        type=int,
+        default=domain_from_env(0),
+        help="ROS_DOMAIN_ID (default: $ROS_DOMAIN_ID or 0)",
+    )
+    common.add_argument("--log-dir", help="folder for the children's logs (default logs/<time>)")
+    common.add_argument(
+        "--ready-timeout", type=float, default=60.0, help="longest wait for the services (s)"
+    )
+    add_extra_options(common)
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    up = sub.add_parser("up", parents=[common], help="start the cell until Ctrl-C / SIGTERM")
+    up.add_argument("--no-sim", action="store_true", help="no simulator (real gripper)")
+    up.add_argument(
+        "--force", action="store_true", help="start even if a cell answers on the domain"
+    )
+    up.set_defaults(func=cmd_up)
+
+    run = sub.add_parser("run", parents=[common], help="orient a part in repeated trials")
+    run.add_argument("--part", required=True, help="part file, or a shipped part's name")
+    run.add_argument("--action", required=True, type=_action, help="squeeze | push-grasp")
+    run.add_argument("--trials", type=_positive_int, default=10)
+    run.add_argument("--seed", type=int, default=0)
+    run.add_argument("--json", action="store_true", help="one JSON document on stdout")
+    run.add_argument(
+        "--no-reuse", action="store_true", help="always start a cell, even if one answers"
+    )
+    run.set_defaults(func=cmd_run)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of ``orient-cell``."""
+    args = build_parser().parse_args(argv)
+    func: Callable[[argparse.Namespace], int] = args.func
+    return func(args)
+
+
+def namespace(**kw: Any) -> argparse.Namespace:
+    """A parsed ``run`` namespace from keywords (for the demo and the benchmark)."""
+    argv = ["run", "--part", str(kw.pop("part")), "--action", str(kw.pop("action"))]
+    for key, value in kw.items():
+        flag = "--" + key.replace("_", "-")
+        if value is True:
+            argv.append(flag)
+        elif value is not False and value is not None:
+            argv += [flag, str(value)]
+    return build_parser().parse_args(argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,105 @@
+"""``make demo``: the paper's 4-gon, squeeze and push-grasp, ten trials each, on the cell.
+
+Brings the cell up once (planner, executor, pybullet simulator; logs in ``logs/<time>``), runs
+both jobs as ``orient-cell run`` would, prints each table and a two-line summary, and stops
+the cell. Exit code 0 when both jobs ran (misses are reported, not fatal), 2 otherwise.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+from collections.abc import Callable, Sequence
+
+from orient_planner_pkg.launch.cell import (
+    cell_session,
+    default_children,
+    default_log_dir,
+    domain_from_env,
+    quiet_domain,
+)
+from orient_planner_pkg.launch.errors import LaunchError
+from orient_planner_pkg.launch.trials import (
+    RunSummary,
+    TrialRecord,
+    format_progress,
+    format_table,
+    run_trials,
+)
+from orient_planner_pkg.tools.cell_cli import Interrupted, install_signal_handlers, load_part
+
+PART = "fourgon"
+ACTIONS = ("squeeze", "push_grasp")
+TRIALS = 10
+SEED = 1
+
+
+def _log(text: str) -> None:
+    print(f"demo: {text}", file=sys.stderr, flush=True)
+
+
+def _progress(action: str) -> Callable[[int, int, TrialRecord], None]:
+    def show(i: int, n: int, record: TrialRecord) -> None:
+        _log(f"{action} {format_progress(i, n, record)}")
+
+    return show
+
+
+def run_demo(domain_id: int, trials: int = TRIALS, seed: int = SEED) -> list[RunSummary]:
+    """Both jobs on one cell; raises LaunchError subclasses."""
+    part = load_part(PART)
+    summaries = []
+    with cell_session(
+        domain_id, default_children(sim=True), default_log_dir(), reuse=False, log=_log
+    ) as session:
+        for action in ACTIONS:
+            start = time.monotonic()
+            plan = session.client.plan(part, action)
+            records = run_trials(
+                session.client,
+                part,
+                plan,
+                trials,
+                seed,
+                _progress(action),
+            )
+            summaries.append(
+                RunSummary(part.to_dict(), action, plan, records, time.monotonic() - start)
+            )
+    return summaries
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of ``python -m orient_planner_pkg.tools.demo [DOMAIN_ID]`` (default:
+    ``$ROS_DOMAIN_ID``, else a domain on which no other node is seen)."""
+    args = list(sys.argv[1:] if argv is None else argv)
+    if args:
+        domain_id = int(args[0])
+    elif os.environ.get("ROS_DOMAIN_ID", "").strip():
+        domain_id = domain_from_env()
+    else:
+        first = 1 + os.getpid() % 101
+        domain_id = quiet_domain([1 + (first + 13 * k) % 101 for k in range(5)])
+    install_signal_handlers()
+    try:
+        summaries = run_demo(domain_id)
+    except Interrupted:
+        _log("interrupted")
+        return 130
+    except LaunchError as err:
+        _log(f"failed: {err}")
+        return 2
+    for summary in summaries:
+        print(format_table(summary), end="\n\n")
+    for s in summaries:
+        print(
+            f"{s.action:>10}: {sum(t.ok for t in s.trials)}/{len(s.trials)} within 2° "
+            f"(mean error {s.mean_error_deg:.3f}°, worst {s.worst_error_deg:.3f}°), "
+            f"{len(s.plan.jaw_angles)}-step plan, {s.wall_time_s:.1f} s"
+        )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,225 @@
+"""``orient-replay``: play a cell bag back into a live ROS graph, or re-check its plan requests.
+
+``orient-replay BAG [--rate R] [--topics T ...] [--start S] [--end E] [--loop]`` republishes the
+recorded messages (raw CDR, never decoded) on their topics with their recorded QoS and their
+original spacing divided by R. ``--start``/``--end`` are seconds from the bag start. Without
+``--topics`` it leaves out ``/_service_event`` topics, ``/rosout`` and ``/parameter_events``.
+Before the first message it waits up to ``--wait-s`` for the graph's subscribers to match.
+Exit 0 when done.
+
+``orient-replay BAG --requests`` sends every recorded ``/orient_planner/plan`` request to the live
+planner again and reports, request by request, whether today's response equals the recorded one
+(timing fields ignored, numbers to 1e-9 relative). Exit 0 all same, 1 some differ, 2 no planner or
+unreadable bag.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import json
+import signal
+import sys
+import threading
+import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from orient_planner_pkg.recording.bag_reader import Bag, Decoders, read_bag
+from orient_planner_pkg.recording.errors import RecordingError
+from orient_planner_pkg.recording.plan_compare import compare_responses
+from orient_planner_pkg.recording.replay_plan import schedule
+from orient_planner_pkg.recording.service_calls import carrier_calls
+
+NODE_NAME = "orient_replay"
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser (exposed for the README and tests)."""
+    ap = argparse.ArgumentParser(prog="orient-replay", description=__doc__.splitlines()[0])
+    ap.add_argument("bag", type=Path)
+    ap.add_argument("--rate", type=float, default=1.0, help="speed factor (default 1.0)")
+    ap.add_argument("--topics", nargs="+", metavar="T", help="only these topics")
+    ap.add_argument("--start", type=float, metavar="S", help="from S seconds after the bag start")
+    ap.add_argument("--end", type=float, metavar="E", help="up to E seconds after the bag start")
+    ap.add_argument("--loop", action="store_true", help="repeat until interrupted")
+    ap.add_argument(
+        "--wait-s", type=float, default=5.0, help="longest wait for subscribers (s, default 5)"
+    )
+    ap.add_argument("--requests", action="store_true", help="re-send recorded plan requests")
+    ap.add_argument("--service", default="/orient_planner/plan", help="service for --requests")
+    ap.add_argument("--timeout-s", type=float, default=30.0, help="per request (--requests)")
+    ap.add_argument("--json", action="store_true", help="--requests: print a JSON report")
+    return ap
+
+
+class _Ros:
+    """rclpy node spun in a background thread; closed in the right order."""
+
+    def __init__(self) -> None:
+        import rclpy
+        from rclpy.executors import MultiThreadedExecutor
+        from rclpy.signals import SignalHandlerOptions
+
+        self.rclpy = rclpy
+        # Our own SIGINT/SIGTERM handling: rclpy's would invalidate the context under a
+        # publisher in mid-call; here a signal only asks the loops to stop.
+        self.stopping = threading.Event()
+        rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(sig, lambda _s, _f: self.stopping.set())
+        self.node = rclpy.create_node(NODE_NAME)
+        self.executor = MultiThreadedExecutor(num_threads=2)
+        self.executor.add_node(self.node)
+        self.thread = threading.Thread(target=self.executor.spin, daemon=True)
+        self.thread.start()
+
+    def ok(self) -> bool:
+        return not self.stopping.is_set() and bool(self.rclpy.ok())
+
+    def close(self) -> None:
+        self.executor.shutdown(timeout_sec=5.0)
+        self.thread.join(10.0)
+        self.node.destroy_node()
+        self.rclpy.try_shutdown()
+
+
+def _sleep_until(ros: _Ros, deadline: float) -> bool:
+    while True:
+        remaining = deadline - time.monotonic()
+        if remaining <= 0:
+            return True
+        if not ros.ok():
+            return False
+        time.sleep(min(remaining, 0.05))
+
+
+def _wait_for_subscribers(ros: _Ros, publishers: dict[str, Any], wait_s: float) -> None:
+    """Wait (at most ``wait_s``) until every subscriber the graph shows on a replayed topic has
+    matched our publisher, and at least one exists; never less than 0.3 s (discovery)."""
+    start = time.monotonic()
+    while ros.ok():
+        elapsed = time.monotonic() - start
+        if elapsed >= wait_s:
+            return
+        graph = {name: ros.node.count_subscribers(name) for name in publishers}
+        matched = all(pub.get_subscription_count() >= graph[n] for n, pub in publishers.items())
+        if elapsed >= min(0.3, wait_s) and matched and sum(graph.values()) > 0:
+            return
+        time.sleep(0.05)
+
+
+def replay(bag: Bag, args: argparse.Namespace) -> int:
+    """Publish the scheduled messages; returns the exit code."""
+    from rclpy.duration import Duration
+
+    from orient_planner_pkg.recording.ros_types import import_message_class, replay_qos
+
+    plan = schedule(bag, args.rate, args.topics, args.start, args.end)
+    if not plan:
+        print("orient-replay: nothing to replay", file=sys.stderr)
+        return 0
+    ros = _Ros()
+    published = 0
+    try:
+        topics = bag.topics
+        publishers: dict[str, Any] = {}
+        for name in dict.fromkeys(s.message.topic for s in plan):
+            info = topics[name]
+            cls = import_message_class(info.type_name)
+            publishers[name] = ros.node.create_publisher(
+                cls, name, replay_qos(info.offered_qos_profiles)
+            )
+        _wait_for_subscribers(ros, publishers, args.wait_s)
+        began = time.monotonic()
+        while True:
+            start = time.monotonic()
+            for item in plan:
+                if not _sleep_until(ros, start + item.offset_s):
+                    return 0 if args.loop else 130  # a loop ends by a signal
+                publishers[item.message.topic].publish(item.message.data)
+                published += 1
+            if not args.loop:
+                break
+        wall_s = time.monotonic() - began  # publishing only, not the wait for acknowledgements
+        for pub in publishers.values():
+            with contextlib.suppress(Exception):
+                pub.wait_for_all_acked(Duration(seconds=5))
+        report = {"replayed": published, "wall_s": wall_s, "topics": sorted(publishers)}
+        print(json.dumps(report), flush=True)
+        return 0
+    except KeyboardInterrupt:
+        return 0 if args.loop else 130
+    finally:
+        ros.close()
+
+
+def check_requests(bag: Bag, args: argparse.Namespace) -> int:
+    """Re-send the recorded requests of ``args.service``; returns the exit code."""
+    from diagnostic_msgs.srv import AddDiagnostics
+
+    calls = carrier_calls(bag, args.service, Decoders(bag))
+    if not calls:
+        print(f"orient-replay: no recorded calls of {args.service} in {bag.path}", file=sys.stderr)
+        return 2
+    ros = _Ros()
+    try:
+        client = ros.node.create_client(AddDiagnostics, args.service)
+        if not client.wait_for_service(timeout_sec=min(args.timeout_s, 20.0)):
+            print(f"orient-replay: {args.service} is not available", file=sys.stderr)
+            return 2
+        report: list[dict[str, Any]] = []
+        for i, call in enumerate(calls, start=1):
+            future = client.call_async(AddDiagnostics.Request(load_namespace=call.request))
+            end = time.monotonic() + args.timeout_s
+            while not future.done() and time.monotonic() < end and ros.ok():
+                time.sleep(0.01)
+            if not future.done():
+                report.append({"request": i, "same": False, "differences": ["timeout"]})
+                continue
+            resp = future.result()
+            result = compare_responses(call.success, call.response, resp.success, resp.message)
+            try:
+                request_id = json.loads(call.request).get("request_id")
+            except (json.JSONDecodeError, AttributeError):
+                request_id = None
+            report.append(
+                {
+                    "request": i,
+                    "request_id": request_id,
+                    "same": result.same,
+                    "differences": list(result.differences),
+                }
+            )
+    finally:
+        ros.close()
+    same = sum(1 for r in report if r["same"])
+    if args.json:
+        print(json.dumps({"requests": report, "same": same, "different": len(report) - same}))
+    else:
+        for r in report:
+            rid = f" [{r['request_id']}]" if r.get("request_id") else ""
+            verdict = "same plan" if r["same"] else "DIFFERENT"
+            print(f"request {r['request']}{rid}: {verdict}")
+            for d in r["differences"][:20]:
+                print(f"    {d}")
+        print(f"{len(report)} requests: {same} same, {len(report) - same} different")
+    return 0 if same == len(report) else 1
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of ``orient-replay``."""
+    args = build_parser().parse_args(argv)
+    try:
+        bag = read_bag(args.bag)
+        if args.requests:
+            return check_requests(bag, args)
+        return replay(bag, args)
+    except RecordingError as err:
+        print(f"orient-replay: {err}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,9 @@
+"""Recorder tests: make this directory's helpers (``bag_samples``, ``recording_helpers``)
+importable, whatever pytest's import mode."""
+
+import sys
+from pathlib import Path
+
+HERE = str(Path(__file__).resolve().parent)
+if HERE not in sys.path:
+    sys.path.insert(0, HERE)
