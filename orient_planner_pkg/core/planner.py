@@ -64,7 +64,7 @@ def find_s_intervals(f: StepFunction, period: float) -> list[SInterval]:
     left = np.arange(m)
     widths = starts[1 : m + 1] - starts[:m]
     i = int(np.argmax(widths))
-    chain = [SInterval(starts[i], starts[i + 1], values[i], values[i])]
+    chain = [SInterval(float(starts[i]), float(starts[i + 1]), float(values[i]), float(values[i]))]
     while chain[-1].width < period - SAME_ANGLE_TOL:
         h = chain[-1].width
         target = values[:m] + (h - STRICT_TOL)
@@ -83,7 +83,9 @@ def find_s_intervals(f: StepFunction, period: float) -> list[SInterval]:
         candidates = np.flatnonzero(span >= best - STRICT_TOL)
         i = int(candidates[np.argmin((candidates - i) % m)])
         j = int(right[i])
-        chain.append(SInterval(starts[i], starts[j], values[i], values[j - 1]))
+        chain.append(
+            SInterval(float(starts[i]), float(starts[j]), float(values[i]), float(values[j - 1]))
+        )
         if len(chain) > 4 * m + 4:
             raise PlanningError("the planner did not converge")
     return chain
@@ -103,7 +105,7 @@ def recover_plan(chain: list[SInterval]) -> tuple[list[RecoveredStep], float]:
     alphas = [0.0] * count
     margins: list[float | None] = [None] * count
     for j in range(count - 2, -1, -1):
-        eps = 0.5 * (chain[j].width - chain[j + 1].image_width)
+        eps = float(0.5 * (chain[j].width - chain[j + 1].image_width))
         alphas[j] = chain[j + 1].image_start - chain[j].start - eps + alphas[j + 1]
         margins[j] = eps
     final = chain[0].image_start + alphas[0]

@@ -54,3 +54,18 @@ def test_plan_document_round_trips() -> None:
 def test_a_document_that_is_not_a_plan_is_refused() -> None:
     with pytest.raises(InvalidShapeError):
         Plan.from_dict({"action": "squeeze"})
+
+
+def test_plan_document_holds_only_plain_python_values() -> None:
+    def walk(value: object) -> None:
+        if isinstance(value, dict):
+            for item in value.values():
+                walk(item)
+        elif isinstance(value, list):
+            for item in value:
+                walk(item)
+        else:
+            assert value is None or type(value) in (float, int, str, bool), type(value)
+
+    for action in ("squeeze", "push_grasp"):
+        walk(plan(HOUSE, action).to_dict())
