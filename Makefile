@@ -8,10 +8,11 @@ STAMP := $(VENV)/.installed
 
 venv: $(STAMP)
 
-$(STAMP): pyproject.toml
+# compat editable mode puts the project root on sys.path, so the tests/<pkg> mirror folders
+# never shadow the real packages. Reinstall when anything the install lays down changes (metadata, package.xml, ROS wrappers).
+$(STAMP): pyproject.toml setup.py $(wildcard */package.xml) $(wildcard scripts/ros/*/*)
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip==26.3
-	# compat: the project root goes on sys.path, so tests/<pkg> mirror folders never shadow it
 	$(BIN)/python -m pip install --quiet -e '.[test]' --config-settings editable_mode=compat
 	@touch $(STAMP)
 

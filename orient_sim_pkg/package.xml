@@ -14,6 +14,7 @@
   <exec_depend>orient_msgs_json</exec_depend>
   <exec_depend>orient_planner_pkg</exec_depend>
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>

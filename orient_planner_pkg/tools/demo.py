@@ -1,8 +1,11 @@
-"""``make demo``: the paper's 4-gon, squeeze and push-grasp, ten trials each, on the cell.
+"""``make demo``: the paper's 4-gon, squeeze and push-grasp: plans, figures, then the cell.
 
-Brings the cell up once (planner, executor, pybullet simulator; logs in ``logs/<time>``), runs
-both jobs as ``orient-cell run`` would, prints each table and a two-line summary, and stops
-the cell. Exit code 0 when both jobs ran (misses are reported, not fatal), 2 otherwise.
+First plans the part in-process and prints both plans as ``orient-plan`` does, writing one
+figure per plan into ``out/demo/`` (the folder is printed). Then brings the cell up once
+(planner, executor, pybullet simulator, recorder; logs in ``logs/<time>``, every topic into
+``bags/<time>.mcap``), runs ten trials of each action as ``orient-cell run`` would, prints each
+table and a two-line summary, and stops the cell. Exit code 0 when both jobs ran (misses are
+reported, not fatal), 2 otherwise.
 """
 
 from __future__ import annotations
@@ -11,7 +14,10 @@ import os
 import sys
 import time
 from collections.abc import Callable, Sequence
+from pathlib import Path
 
+from orient_planner_pkg.core import plan as plan_part
+from orient_planner_pkg.core import transfer_function
 from orient_planner_pkg.launch.cell import (
     cell_session,
     default_children,
@@ -27,12 +33,20 @@ from orient_planner_pkg.launch.trials import (
     format_table,
     run_trials,
 )
+from orient_planner_pkg.plotting.plan_figure import draw_plan
+from orient_planner_pkg.recording.cell_recording import (
+    default_bag_path,
+    recorder_child,
+    recording,
+)
 from orient_planner_pkg.tools.cell_cli import Interrupted, install_signal_handlers, load_part
+from orient_planner_pkg.tools.plan_cli import format_plan
 
 PART = "fourgon"
 ACTIONS = ("squeeze", "push_grasp")
 TRIALS = 10
 SEED = 1
+FIGURES = Path("out/demo")
 
 
 def _log(text: str) -> None:
@@ -46,13 +60,38 @@ def _progress(action: str) -> Callable[[int, int, TrialRecord], None]:
     return show
 
 
-def run_demo(domain_id: int, trials: int = TRIALS, seed: int = SEED) -> list[RunSummary]:
-    """Both jobs on one cell; raises LaunchError subclasses."""
+def plan_and_draw(folder: Path = FIGURES) -> None:
+    """Print both plans of the 4-gon and write their figures into ``folder``."""
+    part = load_part(PART)
+    folder.mkdir(parents=True, exist_ok=True)
+    for action in ACTIONS:
+        result = plan_part(part.vertices, action, part.center_of_mass)
+        figure = draw_plan(
+            result,
+            transfer_function(part.vertices, action, part.center_of_mass),
+            folder / f"{PART}_{action}.png",
+            part_name=part.name,
+        )
+        print(format_plan(result, part.name or PART))
+        print(f"figure: {figure}\n", flush=True)
+    print(f"figures written to {folder.resolve()}/\n", flush=True)
+
+
+def run_demo(domain_id: int, bag: Path, trials: int = TRIALS, seed: int = SEED) -> list[RunSummary]:
+    """Both jobs on one cell, recorded into ``bag``; raises LaunchError subclasses."""
     part = load_part(PART)
     summaries = []
-    with cell_session(
-        domain_id, default_children(sim=True), default_log_dir(), reuse=False, log=_log
-    ) as session:
+    log_dir = default_log_dir()
+    with (
+        cell_session(
+            domain_id,
+            [*default_children(sim=True), recorder_child(bag)],
+            log_dir,
+            reuse=False,
+            log=_log,
+        ) as session,
+        recording(bag, session.group, domain_id, log_dir, _log),
+    ):
         for action in ACTIONS:
             start = time.monotonic()
             plan = session.client.plan(part, action)
@@ -81,9 +120,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     else:
         first = 1 + os.getpid() % 101
         domain_id = quiet_domain([1 + (first + 13 * k) % 101 for k in range(5)])
+    plan_and_draw()
     install_signal_handlers()
+    bag = default_bag_path()
     try:
-        summaries = run_demo(domain_id)
+        summaries = run_demo(domain_id, bag)
     except Interrupted:
         _log("interrupted")
         return 130
@@ -98,6 +139,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             f"(mean error {s.mean_error_deg:.3f}°, worst {s.worst_error_deg:.3f}°), "
             f"{len(s.plan.jaw_angles)}-step plan, {s.wall_time_s:.1f} s"
         )
+    print(f"every topic recorded into {bag} (inspect: .venv/bin/orient-bag {bag})")
     return 0
 
 
