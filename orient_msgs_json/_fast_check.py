@@ -49,9 +49,11 @@ _TYPES: dict[str, Check] = {
     "string": lambda x: type(x) is str,
     "number": is_json_number,
     "integer": _is_integer,
-    "array": lambda x: isinstance(x, list | tuple),
-    "object": lambda x: isinstance(x, Mapping),
+    "array": lambda x: type(x) is list or isinstance(x, list | tuple),
+    "object": lambda x: type(x) is dict or isinstance(x, Mapping),
 }
+_is_array = _TYPES["array"]
+_is_object = _TYPES["object"]
 
 
 def json_equal(a: object, b: object) -> bool:
@@ -170,7 +172,7 @@ class Compiler:
         closed = extra is False
 
         def check(x: Any) -> bool:
-            if not isinstance(x, Mapping):
+            if not _is_object(x):
                 return True
             for k, v in x.items():
                 prop = props.get(k)
@@ -189,9 +191,12 @@ class Compiler:
         n = len(prefix)
 
         def check(x: Any) -> bool:
-            if not isinstance(x, list | tuple):
+            if not _is_array(x):
                 return True
-            return all(prefix[i](item) if i < n else rest(item) for i, item in enumerate(x))
+            for i, item in enumerate(x):  # noqa: SIM110 (a loop is faster than all())
+                if not (prefix[i](item) if i < n else rest(item)):
+                    return False
+            return True
 
         return check
 
@@ -208,12 +213,28 @@ def _all_of(checks: list[Check]) -> Check:
     if len(checks) == 1:
         return checks[0]
     cs = tuple(checks)
-    return lambda x: all(c(x) for c in cs)
+
+    def check(x: Any) -> bool:
+        for c in cs:  # noqa: SIM110 (a loop is faster than all())
+            if not c(x):
+                return False
+        return True
+
+    return check
 
 
 def _any_of(checks: list[Check]) -> Check:
+    if len(checks) == 1:
+        return checks[0]
     cs = tuple(checks)
-    return lambda x: any(c(x) for c in cs)
+
+    def check(x: Any) -> bool:
+        for c in cs:  # noqa: SIM110 (a loop is faster than any())
+            if c(x):
+                return True
+        return False
+
+    return check
 
 
 def _one_of(checks: list[Check]) -> Check:
@@ -230,11 +251,22 @@ def _if_then_else(cond: Check, then: Check, else_: Check) -> Check:
 
 
 def _enum(values: tuple[Any, ...]) -> Check:
+    if all(type(v) is str for v in values):  # the common case: a fast set lookup
+        strings = frozenset(values)
+        return lambda x: type(x) is str and x in strings
     return lambda x: any(json_equal(x, v) for v in values)
 
 
 def _required(names: tuple[str, ...]) -> Check:
-    return lambda x: not isinstance(x, Mapping) or all(k in x for k in names)
+    def check(x: Any) -> bool:
+        if not _is_object(x):
+            return True
+        for k in names:  # noqa: SIM110 (a loop is faster than all())
+            if k not in x:
+                return False
+        return True
+
+    return check
 
 
 def _size_check(key: str, limit: int) -> Check:

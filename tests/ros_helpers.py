@@ -8,13 +8,14 @@ Import as ``from ros_helpers import ...`` (``tests/conftest.py`` puts this direc
 - :func:`ros_env`: the environment for a node subprocess in a given domain.
 - :class:`NodeProcess`: start a node (``python -m module`` or an executable), wait for a log
   line, stop it with SIGTERM/SIGINT and get the exit code; output goes to a log file.
-- :func:`ros_node`: an in-process rclpy node in its own context, spun by a MultiThreadedExecutor
-  in a background thread, torn down in the right order.
+- :func:`ros_node`: an in-process rclpy node in its own context, spun in a background thread,
+  torn down in the right order.
 """
 
 from __future__ import annotations
 
 import contextlib
+import fcntl
 import itertools
 import os
 import re
@@ -32,13 +33,44 @@ import pytest
 
 _DOMAIN_COUNTER = itertools.count()
 DOMAIN_MIN, DOMAIN_MAX = 1, 101  # FastDDS port arithmetic is safe in this range
+#: lock files by which concurrent test runs on one machine claim their domain ids
+DOMAIN_LOCK_DIR = Path(tempfile.gettempdir()) / "orient-cell-ros-domains"
+#: how many domain ids one process keeps claimed (the most recent; older ones are released)
+DOMAINS_HELD_MAX = 30
+_HELD: dict[int, int] = {}  # domain id -> fd of its locked file, oldest first
+
+
+def _claim(domain_id: int) -> bool:
+    """Lock ``domain_id``'s file (non-blocking flock; released when this process ends)."""
+    DOMAIN_LOCK_DIR.mkdir(exist_ok=True)
+    fd = os.open(DOMAIN_LOCK_DIR / f"{domain_id}.lock", os.O_RDWR | os.O_CREAT, 0o666)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        os.close(fd)
+        return False
+    _HELD[domain_id] = fd
+    while len(_HELD) > DOMAINS_HELD_MAX:
+        os.close(_HELD.pop(next(iter(_HELD))))  # closing the fd releases the lock
+    return True
 
 
 def next_domain_id() -> int:
-    """A domain id in [1, 101], different for successive calls and for concurrent pytest runs
-    (derived from the pid), so leftovers of other runs are never seen."""
+    """A domain id in [1, 101], different for successive calls, and not one that another
+    process using these helpers (a concurrent pytest run on this machine) has claimed: the
+    localhost-only discovery range does not separate processes on one host, so two runs on
+    one domain would see each other's topics. Ids are claimed with lock files in
+    ``DOMAIN_LOCK_DIR``; if every free one is taken, the pid-derived id is used anyway."""
     span = DOMAIN_MAX - DOMAIN_MIN + 1
-    return DOMAIN_MIN + (os.getpid() * 7 + next(_DOMAIN_COUNTER)) % span
+    first = DOMAIN_MIN + (os.getpid() * 7 + next(_DOMAIN_COUNTER)) % span
+    for k in range(span):
+        candidate = DOMAIN_MIN + (first - DOMAIN_MIN + k) % span
+        if candidate not in _HELD and _claim(candidate):
+            if k:  # the counter moves past the ids skipped, so the next call starts after it
+                for _ in range(k):
+                    next(_DOMAIN_COUNTER)
+            return candidate
+    return first
 
 
 def ros_env(domain_id: int, extra: dict[str, str] | None = None) -> dict[str, str]:
@@ -170,25 +202,41 @@ class NodeProcess:
 @contextlib.contextmanager
 def ros_node(name: str, domain_id: int | None = None) -> Iterator[Any]:
     """An rclpy node in its own context (``domain_id``, default ``$ROS_DOMAIN_ID``), spun by a
-    MultiThreadedExecutor in a daemon thread. Yields the node; on exit shuts the executor down,
-    joins the thread, destroys the node and shuts the context down, in that order."""
+    SingleThreadedExecutor in a daemon thread (so every callback runs in that thread). Yields
+    the node; on exit stops the spinning loop, joins the thread, then shuts the executor down,
+    destroys the node and shuts the context down, in that order.
+
+    Why not ``executor.shutdown()`` first: this rclpy's ``Executor.shutdown`` does not wait for
+    callbacks in progress and destroys the executor's guard condition under them; a callback
+    task then fails with "cannot use Destroyable because destruction was requested", printed
+    as "exception was never retrieved" when the task is garbage-collected. Joining the only
+    thread that runs callbacks first means none is in progress when the executor goes.
+    """
     import rclpy
     from rclpy.context import Context
-    from rclpy.executors import MultiThreadedExecutor
+    from rclpy.executors import SingleThreadedExecutor
 
     if domain_id is None:
         domain_id = int(os.environ.get("ROS_DOMAIN_ID", "0"))
     context = Context()
     rclpy.init(context=context, domain_id=domain_id)
     node = rclpy.create_node(name, context=context)
-    executor = MultiThreadedExecutor(num_threads=4, context=context)
+    executor = SingleThreadedExecutor(context=context)
     executor.add_node(node)
-    thread = threading.Thread(target=executor.spin, name=f"spin-{name}", daemon=True)
+    stop = threading.Event()
+
+    def spin() -> None:
+        while not stop.is_set() and context.ok():
+            executor.spin_once(timeout_sec=0.05)
+
+    thread = threading.Thread(target=spin, name=f"spin-{name}", daemon=True)
     thread.start()
     try:
         yield node
     finally:
-        executor.shutdown(timeout_sec=5.0)
+        stop.set()
         thread.join(10.0)
+        executor.remove_node(node)
+        executor.shutdown(timeout_sec=5.0)
         node.destroy_node()
         context.try_shutdown()

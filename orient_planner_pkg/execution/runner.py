@@ -218,6 +218,15 @@ class PlanRunner:
         def acknowledged(state: TrackedState) -> bool:
             return angle_distance(state.snapshot.jaw_angle_target, angle) <= tol
 
+        latest = self._port.latest
+        if (
+            latest is not None
+            and self._clock() - latest.received_at <= STALE_STATE_S
+            and reached(latest)
+        ):
+            # already there: no command at all, so no jaw angle message can overtake the next
+            # op (the two topics are not ordered with respect to each other)
+            return
         deadline = self._clock() + settings.rotate_timeout
         self._port.set_jaw_angle(angle)
         newer = 0

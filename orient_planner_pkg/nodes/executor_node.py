@@ -350,11 +350,28 @@ def main(args: list[str] | None = None) -> int:
     finally:
         if node is not None:
             executor.remove_node(node)
+        _wait_for_callbacks(executor, SHUTDOWN_GRACE_S)
         executor.shutdown(timeout_sec=SHUTDOWN_GRACE_S)
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
     return 0
+
+
+def _wait_for_callbacks(executor: MultiThreadedExecutor, timeout: float) -> None:
+    """Wait (at most ``timeout`` s) until the callbacks already handed to the executor's worker
+    threads, started or still queued, have finished.
+
+    This rclpy's ``Executor.shutdown`` skips that wait (its check is inverted) and destroys the
+    executor's guard condition under callbacks still running; each then fails with "cannot use
+    Destroyable because destruction was requested", printed as "The following exception was
+    never retrieved" at exit. The executor keeps its submitted tasks in ``_futures`` (no public
+    accessor); without it, nothing is waited for.
+    """
+    tasks = list(getattr(executor, "_futures", ()))
+    deadline = time.monotonic() + timeout
+    while any(not t.done() for t in tasks) and time.monotonic() < deadline:
+        time.sleep(0.01)
 
 
 if __name__ == "__main__":

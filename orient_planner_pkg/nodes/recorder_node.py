@@ -4,8 +4,9 @@ A thin shell around :mod:`orient_planner_pkg.recording`: a discovery timer finds
 publishers (including ones that appear later and ``/_service_event`` topics), subscribes to each
 raw (serialized CDR, never decoded) with the QoS rosbag2 would request, and hands every message
 to a :class:`~orient_planner_pkg.recording.queued_recorder.QueuedRecorder`, whose thread writes
-the bag. SIGINT/SIGTERM finish the bag (summary, ``rosbag2`` metadata record); the open chunk is
-flushed every ``flush_period_s`` so a SIGKILL loses at most that much.
+the bag. SIGINT/SIGTERM first record what has already arrived (at most ``DRAIN_MAX_S``), then
+finish the bag (summary, ``rosbag2`` metadata record); the open chunk is flushed every
+``flush_period_s`` so a SIGKILL loses at most that much.
 
 Usage (what a launcher runs)::
 
@@ -30,7 +31,9 @@ from __future__ import annotations
 
 import json
 import re
+import signal
 import sys
+import threading
 import time
 from collections.abc import Sequence
 from datetime import datetime, timezone
@@ -42,6 +45,7 @@ from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescri
 from rclpy.event_handler import QoSMessageLostInfo, SubscriptionEventCallbacks
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
 
 from orient_planner_pkg.recording.errors import RecordingError
 from orient_planner_pkg.recording.mcap_bag_writer import McapBagWriter, TopicSpec, WriterOptions
@@ -57,6 +61,8 @@ NODE_NAME = "cell_recorder"
 _COMPRESSIONS = ("none", "zstd", "lz4")
 _SERVICE_EVENT_STYLES = ("decodable", "rosbag2")
 _BURST = 256  # messages taken per callback beyond the first (Python executor only)
+DRAIN_MAX_S = 2.0  # longest time (s) spent after a signal recording what had already arrived
+DRAIN_IDLE_S = 0.1  # a wait this long (s) with no new message ends that
 
 
 def default_bag_path(now: datetime | None = None) -> Path:
@@ -296,6 +302,10 @@ class RecorderNode(Node):  # type: ignore[misc]
             )
         self.get_logger().info(f"recording {topic} [{type_name}]")
 
+    def received(self) -> int:
+        """Messages handed to the recorder so far (recorded or dropped)."""
+        return int(self._recorder.stats().received)
+
     def _report(self) -> None:
         stats = self._recorder.stats()
         if stats.dropped != self._last_dropped:
@@ -337,45 +347,72 @@ def _make_executor(kind: str) -> Any:
     return SingleThreadedExecutor()
 
 
-def _spin(executor: Any) -> None:
-    """Spin until SIGINT/SIGTERM shut the context down.
+def _spin(executor: Any, stop: threading.Event) -> None:
+    """Spin until ``stop`` is set (by SIGINT/SIGTERM).
 
-    ``spin_once`` in a loop because ``EventsExecutor.spin()`` of this rclpy ignores SIGTERM. A
-    callback that was running when the signal arrived may fail on the now invalid context; that
-    is the normal end, not an error.
+    ``spin_once`` in a loop because ``EventsExecutor.spin()`` of this rclpy ignores SIGTERM.
     """
-    while rclpy.ok():
+    while not stop.is_set() and rclpy.ok():
         try:
             executor.spin_once(timeout_sec=0.1)
-        except (KeyboardInterrupt, ExternalShutdownException):
+        except ExternalShutdownException:
             return
-        except Exception:
-            if rclpy.ok():
-                raise
+
+
+def _drain(executor: Any, node: RecorderNode, longest_s: float = DRAIN_MAX_S) -> None:
+    """After a signal: keep taking what has already arrived until a wait of ``DRAIN_IDLE_S``
+    brings nothing new (at most ``longest_s`` s), so the last messages the graph sent before it
+    was stopped (often its final state) are in the bag, not left in the subscriptions' queues.
+    """
+    deadline = time.monotonic() + longest_s
+    received = node.received()
+    while time.monotonic() < deadline and rclpy.ok():
+        executor.spin_once(timeout_sec=DRAIN_IDLE_S)
+        now = node.received()
+        if now == received:
             return
+        received = now
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Console entry point ``recorder``: record until SIGINT/SIGTERM, then print the summary."""
-    rclpy.init(args=list(argv) if argv is not None else sys.argv)
+    """Console entry point ``recorder``: record until SIGINT/SIGTERM, then print the summary.
+
+    The process installs its own signal handlers (rclpy's are off): with rclpy's, a signal shut
+    the context down at once, so messages already delivered but not yet taken were lost and a
+    callback in progress could fail on the invalid context. Here a signal only ends the loop;
+    then what has arrived is recorded (``_drain``), the bag finished and the node shut down.
+    """
+    stop = threading.Event()
+    rclpy.init(
+        args=list(argv) if argv is not None else sys.argv,
+        signal_handler_options=SignalHandlerOptions.NO,
+    )
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda _s, _f: stop.set())
     node: RecorderNode | None = None
+    executor: Any = None
     code = 0
     try:
         node = RecorderNode()
         executor = _make_executor(node.executor_kind)
         executor.add_node(node)
-        _spin(executor)
+        _spin(executor, stop)
+        _drain(executor, node)
     except RecordingError as err:
         print(f"recorder: {err}", file=sys.stderr)
         code = 2
     finally:
         if node is not None:
+            if executor is not None:
+                executor.remove_node(node)
             try:
                 print(json.dumps(node.finish()), flush=True)
             except RecordingError as err:
                 print(f"recorder: {err}", file=sys.stderr)
                 code = 1
             node.destroy_node()
+        if executor is not None:
+            executor.shutdown()
         rclpy.try_shutdown()
     return code
 

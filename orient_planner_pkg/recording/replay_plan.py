@@ -7,13 +7,16 @@ events); naming a topic in ``topics`` includes it anyway.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+import math
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 from orient_planner_pkg.recording.bag_reader import Bag, RawMessage
 from orient_planner_pkg.recording.errors import RecordingError
 
 NOT_REPLAYED_BY_DEFAULT = ("/rosout", "/parameter_events")
+#: the most :func:`busiest_window` counts for a looped plan (a bound on memory, not a rate)
+LOOP_COUNT_MAX = 50_000
 
 
 def replayed_by_default(topic: str) -> bool:
@@ -61,3 +64,28 @@ def schedule(
         return []
     first = chosen[0].log_time_ns
     return [ScheduledMessage((m.log_time_ns - first) / 1e9 / rate, m) for m in chosen]
+
+
+def busiest_window(
+    plan: Sequence[ScheduledMessage], topic: str, window_s: float, loop: bool = False
+) -> int:
+    """The most messages of ``topic`` that ``plan`` publishes within any ``window_s`` seconds.
+
+    With ``loop`` the plan repeats, each pass right after the last message of the one before,
+    so a window can span several passes; the count is then capped at ``LOOP_COUNT_MAX``.
+    """
+    times = [s.offset_s for s in plan if s.message.topic == topic]
+    if not times:
+        return 0
+    if loop:
+        span = plan[-1].offset_s
+        if span <= 0.0:
+            return LOOP_COUNT_MAX
+        passes = min(math.ceil(window_s / span) + 1, LOOP_COUNT_MAX // len(times) + 1)
+        times = [t + k * span for k in range(passes) for t in times]
+    best = first = 0
+    for i, t in enumerate(times):
+        while times[first] < t - window_s:
+            first += 1
+        best = max(best, i - first + 1)
+    return min(best, LOOP_COUNT_MAX) if loop else best

@@ -89,10 +89,23 @@ def subscription_qos(offered: Sequence[QosProfile], depth: int) -> QoSProfile:
     )
 
 
-def replay_qos(offered: Sequence[QosProfile]) -> QoSProfile:
+#: most samples a replay publisher keeps for a slow subscriber (memory bound, per topic)
+REPLAY_DEPTH_MAX = 50_000
+
+
+def replay_qos(offered: Sequence[QosProfile], keep: int = 0) -> QoSProfile:
     """The QoS to publish a recorded topic with: the recorded offer when all publishers agreed
     on reliability and durability (rosbag2's ``adapt_offer_to_recorded_offers``), else the
-    default (reliable, volatile, keep-last 10)."""
+    default (reliable, volatile, keep-last 10).
+
+    A reliable, volatile topic keeps at least ``keep`` samples (at most ``REPLAY_DEPTH_MAX``):
+    a replay faster than the recording publishes more messages per second than the recorded
+    depth was sized for, and a subscriber that stalled for a moment must still get its lost
+    samples sent again (they are resent only after the next heartbeat, seconds later) rather
+    than find them overwritten in a keep-last history. A transient-local topic keeps its
+    recorded depth (that is how many samples a late subscriber is meant to get).
+    """
+    keep = min(max(keep, 0), REPLAY_DEPTH_MAX)
     if offered and all(
         (p.reliability, p.durability) == (offered[0].reliability, offered[0].durability)
         for p in offered
@@ -106,12 +119,14 @@ def replay_qos(offered: Sequence[QosProfile]) -> QoSProfile:
             "volatile": DurabilityPolicy.VOLATILE,
             "transient_local": DurabilityPolicy.TRANSIENT_LOCAL,
         }.get(first.durability, DurabilityPolicy.VOLATILE)
-        depth = first.depth if first.history == "keep_last" and first.depth > 0 else 10
+        depth = max(first.depth if first.history == "keep_last" and first.depth > 0 else 10, 10)
+        if (reliability, durability) == (ReliabilityPolicy.RELIABLE, DurabilityPolicy.VOLATILE):
+            depth = max(depth, keep)
         return QoSProfile(  # type: ignore[no-untyped-call]
             history=HistoryPolicy.KEEP_LAST,
-            depth=max(depth, 10),
+            depth=depth,
             reliability=reliability,
             durability=durability,
             liveliness=LivelinessPolicy.AUTOMATIC,
         )
-    return QoSProfile(depth=10)  # type: ignore[no-untyped-call]
+    return QoSProfile(depth=max(10, keep))  # type: ignore[no-untyped-call]

@@ -29,10 +29,14 @@ from typing import Any
 from orient_planner_pkg.recording.bag_reader import Bag, Decoders, read_bag
 from orient_planner_pkg.recording.errors import RecordingError
 from orient_planner_pkg.recording.plan_compare import compare_responses
-from orient_planner_pkg.recording.replay_plan import schedule
+from orient_planner_pkg.recording.replay_plan import busiest_window, schedule
 from orient_planner_pkg.recording.service_calls import carrier_calls
 
 NODE_NAME = "orient_replay"
+#: seconds of replayed messages a reliable, volatile topic's publisher keeps for resending: a
+#: sample a stalled subscriber missed is resent after the writer's next heartbeat (Fast DDS:
+#: every 3 s), so its history must still hold it by then
+RESEND_WINDOW_S = 5.0
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -55,32 +59,44 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 class _Ros:
-    """rclpy node spun in a background thread; closed in the right order."""
+    """rclpy node spun in a background thread; closed in the right order.
+
+    The spinning loop ends before the executor is shut down: this rclpy's
+    ``Executor.shutdown`` does not wait for callbacks in progress (it destroys the guard
+    condition under them), so the only thread that runs callbacks is joined first.
+    """
 
     def __init__(self) -> None:
         import rclpy
-        from rclpy.executors import MultiThreadedExecutor
+        from rclpy.executors import SingleThreadedExecutor
         from rclpy.signals import SignalHandlerOptions
 
         self.rclpy = rclpy
         # Our own SIGINT/SIGTERM handling: rclpy's would invalidate the context under a
         # publisher in mid-call; here a signal only asks the loops to stop.
         self.stopping = threading.Event()
+        self._closing = threading.Event()
         rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
         for sig in (signal.SIGINT, signal.SIGTERM):
             signal.signal(sig, lambda _s, _f: self.stopping.set())
         self.node = rclpy.create_node(NODE_NAME)
-        self.executor = MultiThreadedExecutor(num_threads=2)
+        self.executor = SingleThreadedExecutor()
         self.executor.add_node(self.node)
-        self.thread = threading.Thread(target=self.executor.spin, daemon=True)
+        self.thread = threading.Thread(target=self._spin, daemon=True)
         self.thread.start()
+
+    def _spin(self) -> None:
+        while not self._closing.is_set():
+            self.executor.spin_once(timeout_sec=0.05)
 
     def ok(self) -> bool:
         return not self.stopping.is_set() and bool(self.rclpy.ok())
 
     def close(self) -> None:
-        self.executor.shutdown(timeout_sec=5.0)
+        self._closing.set()
         self.thread.join(10.0)
+        self.executor.remove_node(self.node)
+        self.executor.shutdown(timeout_sec=5.0)
         self.node.destroy_node()
         self.rclpy.try_shutdown()
 
@@ -128,8 +144,9 @@ def replay(bag: Bag, args: argparse.Namespace) -> int:
         for name in dict.fromkeys(s.message.topic for s in plan):
             info = topics[name]
             cls = import_message_class(info.type_name)
+            keep = busiest_window(plan, name, RESEND_WINDOW_S, args.loop)
             publishers[name] = ros.node.create_publisher(
-                cls, name, replay_qos(info.offered_qos_profiles)
+                cls, name, replay_qos(info.offered_qos_profiles, keep)
             )
         _wait_for_subscribers(ros, publishers, args.wait_s)
         began = time.monotonic()

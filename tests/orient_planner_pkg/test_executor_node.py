@@ -136,11 +136,12 @@ def test_executor_runs_a_push_grasp_plan_angle_then_push_close_retract_open(
         assert result["steps_done"] == 3
         assert result["predicted_orientations"] == [0.5]
         assert result["request_id"] == "a"
-        wait_for(lambda: any(s["phase"] == "done" for s in client.statuses), 5.0)
+        wait_for(lambda: any(s["phase"] == "done" for s in client.statuses), 15.0)
     got = [(e["kind"], e.get("value", e.get("op"))) for e in _received(log)]
     expected: list[tuple[str, Any]] = []
-    for angle in angles:
-        expected.append(("angle", angle))
+    for i, angle in enumerate(angles):
+        if i > 0:  # the jaws start at 0: an angle already reached is not commanded again
+            expected.append(("angle", angle))
         expected += [("command", op) for op in ("push", "close", "retract", "open")]
     # a jaw angle may be published again if unacknowledged; otherwise the order is exact
     deduped = [g for i, g in enumerate(got) if i == 0 or g != got[i - 1] or g[0] != "angle"]

@@ -313,14 +313,14 @@ def test_every_call_appears_on_the_service_event_topic_with_its_contents(
 
     wanted = {ServiceEventInfo.REQUEST_RECEIVED, ServiceEventInfo.RESPONSE_SENT}
     try:
-        wait_for(lambda: planner.node.count_publishers(SERVICE + "/_service_event") >= 1, 10.0)
-        # The subscription may match the event publisher a little after the graph shows it;
-        # calls made before that are not delivered to it (volatile), so try a few calls.
-        for attempt in range(10):
+        # Events of calls made before this subscription matched the node's event publisher are
+        # not delivered to it (volatile): wait for the match itself, not just the graph entry.
+        wait_for(lambda: sub.get_publisher_count() >= 1, 20.0)
+        for attempt in range(3):  # the match can still be one-sided for a moment
             request_id = f"introspect-me-{attempt}"
             planner.client.plan(PAPER_PARTS["4-gon"], "squeeze", request_id=request_id)
             try:
-                wait_for(lambda rid=request_id: wanted <= kinds_for(rid), 2.0)
+                wait_for(lambda rid=request_id: wanted <= kinds_for(rid), 10.0)
                 break
             except TimeoutError:
                 continue
@@ -419,3 +419,17 @@ def test_signal_stops_the_node_cleanly_with_exit_code_0(sig: int) -> None:
         assert client.plan(PAPER_PARTS["house"], "squeeze", timeout=CALL_TIMEOUT)
         assert proc.stop(sig) == 0, proc.output()
         assert "Traceback" not in proc.output()
+
+
+@pytest.mark.parametrize(
+    ("override", "reason"),
+    [("max_vertices:=2", "out of range"), ("default_action:=spin", "default_action must be")],
+)
+def test_a_bad_parameter_override_stops_the_node_at_start_with_exit_code_1(
+    override: str, reason: str
+) -> None:
+    with NodeProcess.module(
+        NODE_MODULE, next_domain_id(), args=["--ros-args", "-p", override]
+    ) as proc:
+        assert proc.proc.wait(START_TIMEOUT) == 1
+        assert reason in proc.output()

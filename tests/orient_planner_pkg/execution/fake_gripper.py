@@ -13,12 +13,15 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import signal
 import sys
+import threading
 import time
 
 import rclpy
-from rclpy.executors import ExternalShutdownException
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import Float64, String
 
 from orient_msgs_json import GripperCommand, GripperState
@@ -136,15 +139,24 @@ def main() -> int:
     parser.add_argument("--freeze-after-ops", type=int, default=0)
     parser.add_argument("--fault-on-op", type=int, default=0)
     args = parser.parse_args()
-    rclpy.init()
+    # Own SIGINT/SIGTERM handlers (rclpy's off): with rclpy's, a signal invalidates the context
+    # under a running timer callback and ``spin`` raises that instead of returning, so the exit
+    # code would not be 0. Here a signal only ends the loop; then the shutdown runs in order.
+    stop = threading.Event()
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda _s, _f: stop.set())
+    rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
     node = FakeGripper(
         args.log, args.op_time, args.rotate_speed, args.freeze_after_ops, args.fault_on_op
     )
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
     try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        while not stop.is_set():
+            executor.spin_once(timeout_sec=0.05)
     finally:
+        executor.remove_node(node)
+        executor.shutdown()
         node.destroy_node()
         rclpy.try_shutdown()
     return 0

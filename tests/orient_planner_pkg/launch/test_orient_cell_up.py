@@ -27,7 +27,8 @@ def test_orient_cell_up_starts_planner_and_executor_and_stops_them_on_ctrl_c(
     """SIGINT here; ``tests/test_end_to_end.py`` stops a full cell with SIGTERM."""
     logs = tmp_path / "logs"
     argv = [sys.executable, "-m", "orient_planner_pkg.tools.cell_cli", "up", "--no-sim"]
-    argv += ["--domain-id", str(ros_domain), "--log-dir", str(logs), "--no-bag"]
+    # --force: skip the look for a cell already running (the end-to-end fixture covers it)
+    argv += ["--domain-id", str(ros_domain), "--log-dir", str(logs), "--no-bag", "--force"]
     with NodeProcess(argv, ros_domain) as cell:
         match = cell.wait_for_output(r"cell up on ROS_DOMAIN_ID=\d+ \((.*)\)", 60.0)
         pids = {k: int(v) for k, v in (p.split("=") for p in match.group(1).split(", "))}

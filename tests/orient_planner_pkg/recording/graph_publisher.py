@@ -16,7 +16,9 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import signal
 import sys
+import threading
 import time
 from typing import Any
 
@@ -24,9 +26,10 @@ import rclpy
 from builtin_interfaces.msg import Duration as DurationMsg
 from diagnostic_msgs.srv import AddDiagnostics
 from geometry_msgs.msg import Point, Point32, PolygonStamped, PoseStamped
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.service_introspection import ServiceIntrospectionState
+from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64, String
 from visualization_msgs.msg import Marker, MarkerArray
@@ -78,9 +81,14 @@ def main(argv: list[str]) -> int:
     ap.add_argument("--markers", type=int, default=3, help="markers per MarkerArray")
     args = ap.parse_args(argv)
 
-    rclpy.init()
+    # Own SIGINT/SIGTERM handlers (rclpy's off): a signal only sets ``stop``, so a publish in
+    # progress never meets an invalidated context; the shutdown below then runs in order.
+    stop = threading.Event()
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda _s, _f: stop.set())
+    rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
     node = rclpy.create_node("graph_publisher")
-    executor = MultiThreadedExecutor(num_threads=2)
+    executor = SingleThreadedExecutor()
     executor.add_node(node)
     pubs: dict[str, Any] = {}
     if args.only_joint_states:
@@ -118,16 +126,18 @@ def main(argv: list[str]) -> int:
             node.get_clock(), RELIABLE, ServiceIntrospectionState.CONTENTS
         )
 
-    import threading
+    def spin() -> None:
+        while not stop.is_set():
+            executor.spin_once(timeout_sec=0.05)
 
-    spin = threading.Thread(target=executor.spin, daemon=True)
-    spin.start()
+    spinner = threading.Thread(target=spin, daemon=True)
+    spinner.start()
     print("READY", flush=True)
     sent: dict[str, int] = {}
     try:
         deadline = time.monotonic() + args.wait_timeout_s
         for pub in pubs.values():
-            while pub.get_subscription_count() < args.wait_subscribers:
+            while pub.get_subscription_count() < args.wait_subscribers and not stop.is_set():
                 if time.monotonic() > deadline:
                     print("NO SUBSCRIBERS", flush=True)
                     return 3
@@ -145,7 +155,7 @@ def main(argv: list[str]) -> int:
                 else joint_state(0, node.get_clock().now().to_msg())
             )
             total = int(args.rate_hz * args.duration_s)
-            while i < total:
+            while i < total and not stop.is_set():
                 due = min(total, int((time.monotonic() - start) * args.rate_hz) + 1)
                 while i < due:
                     if args.only_markers:
@@ -160,6 +170,8 @@ def main(argv: list[str]) -> int:
             sent["seconds"] = time.monotonic() - start  # type: ignore[assignment]
         else:
             for i in range(args.count):
+                if stop.is_set():
+                    break
                 stamp = node.get_clock().now().to_msg()
                 for topic, pub in pubs.items():
                     if topic == "/gripper/jaw_angle_cmd":
@@ -207,13 +219,11 @@ def main(argv: list[str]) -> int:
                 sent["/orient_planner/plan/_service_event"] = 4 * calls
         print("DONE " + json.dumps(sent), flush=True)
         if args.linger:
-            while rclpy.ok():
-                time.sleep(0.05)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+            stop.wait()
     finally:
+        stop.set()
+        spinner.join(10.0)  # before the executor goes: no callback may still be running
         executor.shutdown(timeout_sec=5.0)
-        spin.join(5.0)
         node.destroy_node()
         rclpy.try_shutdown()
     return 0

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
+import re
 import signal
 import sys
 import time
@@ -22,13 +24,36 @@ GRAPH_PUBLISHER = HERE / "graph_publisher.py"
 RECORDER_MODULE = "orient_planner_pkg.nodes.recorder_node"
 
 
+_STARTED: list[NodeProcess] = []
+
+
+def stop_leftovers() -> None:
+    """Stop every process these helpers started that still runs (a failed test's leftovers,
+    which would otherwise keep publishing on a domain id a later test may draw)."""
+    while _STARTED:
+        proc = _STARTED.pop()
+        if proc.proc.poll() is None:
+            with contextlib.suppress(TimeoutError):
+                proc.stop(signal.SIGTERM, timeout=10.0)
+
+
+def _started(proc: NodeProcess, pattern: str, timeout: float) -> re.Match[str]:
+    _STARTED.append(proc)
+    try:
+        return proc.wait_for_output(pattern, timeout=timeout)
+    except BaseException:
+        with contextlib.suppress(TimeoutError):
+            proc.stop(signal.SIGTERM, timeout=10.0)
+        raise
+
+
 def start_recorder(domain_id: int, output: Path, **params: Any) -> NodeProcess:
-    """A ``cell_recorder`` process writing ``output``; returns once it subscribes to the graph."""
+    """A ``cell_recorder`` process writing ``output``; returns once its node is up."""
     args = ["--ros-args", "-p", f"output:={output}", "-p", "discovery_period_s:=0.1"]
     for key, value in params.items():
         args += ["-p", f"{key}:={value}"]
     proc = NodeProcess.module(RECORDER_MODULE, domain_id, args=args)
-    proc.wait_for_output(r"recording every topic", timeout=30.0)
+    _started(proc, r"recording every topic", 30.0)
     return proc
 
 
@@ -38,7 +63,7 @@ def run_graph(
     """Start the stand-in graph and wait for ``DONE``; returns the process (lingering unless
     ``--linger`` was not given) and the messages it sent per topic."""
     proc = NodeProcess([sys.executable, str(GRAPH_PUBLISHER), *args], domain_id)
-    match = proc.wait_for_output(r"DONE (\{.*\})", timeout=timeout)
+    match = _started(proc, r"DONE (\{.*\})", timeout)
     return proc, json.loads(match.group(1))
 
 

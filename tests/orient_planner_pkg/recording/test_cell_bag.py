@@ -51,16 +51,22 @@ def test_a_cell_run_records_every_topic_and_ends_at_the_final_yaw(
     assert set(bag.topics) >= CELL_TOPICS, sorted(CELL_TOPICS - set(bag.topics))
     assert all(bag.topics[t].message_count > 0 for t in CELL_TOPICS)
     decoders = Decoders(bag)
-    last_pose = decoders.decode(bag.select(["/part/pose"])[-1]).pose.orientation
+    yaws = []
+    for raw in bag.select(["/part/pose"]):
+        q = decoders.decode(raw).pose.orientation
+        yaws.append(yaw_of(q.x, q.y, q.z, q.w))
     final_yaw = summary["trials"][-1]["final_yaw"]
-    last = yaw_of(last_pose.x, last_pose.y, last_pose.z, last_pose.w)
-    assert angular_distance(last, final_yaw) < 1e-3  # rad; the part rests after the last step
+    # the bag holds the very pose message the summary's final yaw was read from ...
+    assert min(angular_distance(y, final_yaw) for y in yaws) < 1e-9
+    # ... and the last pose before shutdown is still that yaw (the part may settle a little
+    # while the gripper opens after the last step: up to ~0.4° was seen)
+    assert angular_distance(yaws[-1], final_yaw) < 0.0175  # 1°
     trials = build_timeline(bag, decoders)
     assert [t.index for t in trials if t.index > 0] == [1, 2]
     for trial in trials[-2:]:  # recorded from the very first status of each trial
         assert trial.events[0].text.startswith("executor step 0/"), trial.events[:3]
     assert trials[-1].final_yaw is not None
-    assert angular_distance(trials[-1].final_yaw, final_yaw) < 1e-3
+    assert angular_distance(trials[-1].final_yaw, final_yaw) < 0.0175
     assert decode_everything_with_both_readers(bag_path) == len(bag.messages)
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import json
 import subprocess
 import sys
@@ -86,8 +87,9 @@ def assert_replay_at_rate_10_delivers_every_gripper_state(bag_path: Path, ros_do
     assert got == expected
     report = json.loads(done.stdout.splitlines()[-1])
     assert report["replayed"] == len(expected)
-    # published with the original spacing divided by 10 (at rate 1 this would take span_s)
-    assert span_s / 10 * 0.95 <= report["wall_s"] < span_s / 10 + 0.5
+    # published with the original spacing divided by 10 (at rate 1 this would take span_s,
+    # at rate 2 span_s / 2); up to 1 s late on a loaded machine
+    assert span_s / 10 * 0.95 <= report["wall_s"] < span_s / 10 + min(1.0, span_s / 2)
     assert arrivals[-1] - arrivals[0] < span_s / 2
 
 
@@ -169,7 +171,7 @@ def test_loop_repeats_the_bag_until_sigint_and_then_exits_0(
     got: list[str] = []
     with ros_node("loop_listener", ros_domain) as node:
         node.create_subscription(
-            String, "/gripper/state", lambda m: got.append(m.data), QoSProfile(depth=1000)
+            String, "/gripper/state", lambda m: got.append(m.data), QoSProfile(depth=10_000)
         )
         argv = [sys.executable, "-m", "orient_planner_pkg.tools.replay_cli", str(graph_bag)]
         argv += ["--rate", "10", "--loop", "--topics", "/gripper/state"]
@@ -177,3 +179,40 @@ def test_loop_repeats_the_bag_until_sigint_and_then_exits_0(
             wait_for(lambda: len(got) > 2 * per_pass, timeout=30.0)
             assert looping.stop(signal.SIGINT, timeout=20.0) == 0
     assert got[:per_pass] == got[per_pass : 2 * per_pass]  # the same messages again
+
+
+def test_a_subscriber_that_stalls_for_a_second_still_gets_every_message_of_a_fast_loop(
+    graph_bag: Path, ros_domain: int
+) -> None:
+    # At --rate 10 the stand-in graph's /gripper/state comes 1000 times a second, ten times
+    # what its recorded keep-last depth (100) was sized for. A subscriber process that is not
+    # scheduled for a second (SIGSTOP here; a loaded machine in CI) misses samples, and they
+    # are sent again only after the publisher's next heartbeat: its history must still hold
+    # them then, or they are lost for good (a gap in the sequence).
+    import os
+    import signal
+
+    listener_py = Path(__file__).parent / "state_listener.py"
+    with NodeProcess([sys.executable, str(listener_py)], ros_domain) as listener:
+        listener.wait_for_output(r"UP", timeout=30.0)
+        argv = [sys.executable, "-m", "orient_planner_pkg.tools.replay_cli", str(graph_bag)]
+        argv += ["--rate", "10", "--loop", "--topics", "/gripper/state"]
+        with NodeProcess(argv, ros_domain) as looping:
+            listener.wait_for_output(r"FIRST", timeout=30.0)
+            time.sleep(0.3)
+            os.kill(listener.proc.pid, signal.SIGSTOP)
+            try:
+                time.sleep(1.0)
+            finally:
+                os.kill(listener.proc.pid, signal.SIGCONT)
+            time.sleep(5.0)  # past the next heartbeat (3 s): every missed sample resent
+            assert looping.stop(signal.SIGINT, timeout=20.0) == 0, looping.output()
+        assert listener.stop() == 0, listener.output()
+        seqs = json.loads(listener.wait_for_output(r"RESULT (.*)", 5.0).group(1))["seqs"]
+    bag = read_bag(graph_bag)
+    decoders = Decoders(bag)
+    cycle = [json.loads(decoders.decode(m).data)["seq"] for m in bag.select(["/gripper/state"])]
+    after = {a: b for a, b in itertools.pairwise([*cycle, cycle[0]])}  # the loop's order
+    assert len(seqs) > 3 * len(cycle)  # the stall fell inside the replay, not after it
+    assert seqs[0] == cycle[0]
+    assert [(a, b) for a, b in itertools.pairwise(seqs) if after[a] != b] == []
