@@ -2,9 +2,10 @@
 
 A pybullet world (DIRECT mode; parameter ``gui`` opens the GUI where a display exists) with a
 table, the part as a prism extruded from its convex hull, and a parallel-jaw gripper whose two
-long jaws sit on a *floating mount*: while closing, both jaws are driven with the same speed
-target and the same force limit and their carriage slides freely along the closing axis, so the
-first jaw to touch does not push the part (assumption 7 of the seed paper). See
+long jaws sit on a *floating mount*: the first jaw to touch the part stops while the other
+comes on, and once both touch their carriage slides freely along the closing axis and both press
+with the same force, so the first jaw to touch does not push the part (assumption 7 of the seed
+paper). See
 ``orient_sim_pkg.physics.world`` and ``…physics.actions`` for the mechanics.
 
 Topics (lengths m, angles rad, world frame ``frame_id``; CONVENTIONS.md):
@@ -33,7 +34,8 @@ Behaviour (the GripperCommand/GripperState contract):
   the part and it is still. ``open`` → ``opening`` → ``open``: jaws open to the episode's open
   gap, then the wrist moves onto the jaws' midpoint (push and float back to 0, jaws and part
   unmoved). ``push`` → ``pushing`` → ``pushed``: the open gripper translates by
-  ``push_distance`` (default ``push_diameters`` part diameters) along (−sin α, cos α), so the
+  ``push_distance`` (default: the half open gap plus ``push_diameters`` − 1 part diameters)
+  along (−sin α, cos α), so the
   jaw on the (sin α, −cos α) side pushes the part. ``retract`` → ``retracting`` →
   ``retracted``: back by the pushed distance, jaws as they are. Push-grasp = push, close,
   retract, open. Each completed command is acknowledged by ``seq``. Accepted phases per op:
@@ -46,6 +48,9 @@ Behaviour (the GripperCommand/GripperState contract):
   aborted), a seq not greater than the last since the reset (``out_of_order``), an op or angle
   not allowed in the phase or before any part is loaded (``not_allowed``), an unreadable
   command or a non-finite angle (``bad_command``).
+- ``gap`` is the distance between the jaw faces; pybullet's collision margins make a squeezed
+  gap read about 2 mm more than the part's width. The open gap (set at each reset) is, per
+  side, the centre of mass's distance from the wrist + 2.5 part radii + ``jaw_clearance``.
 - Physics runs only while an action runs, as fast as the machine allows; ``real_time_factor``
   r > 0 paces it at r × real time (read at every state tick). The physical parameters (ranges
   in their descriptors) take effect at the next reset.
@@ -56,6 +61,7 @@ from __future__ import annotations
 
 import math
 import os
+import signal
 import sys
 import threading
 from collections.abc import Sequence
@@ -74,6 +80,7 @@ from rcl_interfaces.msg import (  # type: ignore[import-untyped]
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
 from rclpy.utilities import try_shutdown
 from sensor_msgs.msg import JointState  # type: ignore[import-untyped]
 from std_msgs.msg import Float64, String  # type: ignore[import-untyped]
@@ -283,27 +290,67 @@ class FeederSimNode(Node):
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the node until SIGINT/SIGTERM; exit code 0 on a clean stop, 1 if it cannot start
-    (bad parameter, unreadable initial part, rcl failure)."""
+    """Run the node until SIGINT/SIGTERM; exit code 0 on a clean stop (a signal at any moment,
+    start-up included), 1 if it cannot start (bad parameter, unreadable initial part, rcl
+    failure).
+
+    rclpy's signal handlers are not installed (``SignalHandlerOptions.NO``): with them a
+    SIGTERM could shut the context down under the spinning executor, which then raised
+    ``RCLError: failed to initialize wait set`` (exit 1). Python's handlers only set an event;
+    the executor spins in a thread; the main thread waits for the event, then shuts the
+    executor down, joins the spinning thread, stops the simulation, destroys the node and
+    shuts the context down, in that order.
+    """
+    stop = threading.Event()
+
+    def on_signal(_signum: int, _frame: object) -> None:
+        stop.set()
+
+    previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
     node: FeederSimNode | None = None
+    executor: SingleThreadedExecutor | None = None
+    spinner: threading.Thread | None = None
     code = 0
     try:
-        rclpy.init(args=list(argv) if argv is not None else None)
+        rclpy.init(
+            args=list(argv) if argv is not None else None,
+            signal_handler_options=SignalHandlerOptions.NO,
+        )
         node = FeederSimNode()
         executor = SingleThreadedExecutor()
         executor.add_node(node)
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        spinner = threading.Thread(target=_spin, args=(executor, stop), name="feeder_sim-spin")
+        spinner.start()
+        while not stop.wait(1.0):
+            pass
     except Exception as err:  # the process boundary: report why it could not start
-        print(f"feeder_sim: cannot start: {type(err).__name__}: {err}", file=sys.stderr)
-        code = 1
+        if not stop.is_set():
+            print(f"feeder_sim: cannot start: {type(err).__name__}: {err}", file=sys.stderr)
+            code = 1
     finally:
+        if executor is not None:
+            executor.shutdown(timeout_sec=10.0)
+        if spinner is not None:
+            spinner.join(15.0)
         if node is not None:
             node.shutdown()
             node.destroy_node()  # type: ignore[no-untyped-call]
         try_shutdown()
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
     return code
+
+
+def _spin(executor: SingleThreadedExecutor, stop: threading.Event) -> None:
+    """Spin until the executor is shut down; if spinning ends any other way, stop the node."""
+    try:
+        executor.spin()
+    except ExternalShutdownException:
+        pass
+    except Exception as err:  # a callback that raised: say so, then stop like on a signal
+        print(f"feeder_sim: the executor stopped: {type(err).__name__}: {err}", file=sys.stderr)
+    finally:
+        stop.set()
 
 
 if __name__ == "__main__":

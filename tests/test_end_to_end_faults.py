@@ -121,11 +121,11 @@ def test_killing_the_simulator_mid_plan_gives_a_timeout_at_that_step_and_the_exe
         assert result["steps_done"] == result["failed_step"] - 1
         assert answered_after < TIMEOUT_S + 3.0
         assert executor.proc.poll() is None
-        # a new simulator: the same executor runs the whole plan again
+        # a new simulator: the same executor runs a whole plan again
         sim2 = stack.enter_context(NodeProcess.module(SIM, ros_domain))
         sim2.wait_for_output("feeder_sim ready", 60.0)
         cell.reset(seed=6, attempts=3)
-        again = cell.result(cell.start("push_grasp"))
+        again = cell.result(cell.start("squeeze"))
         assert again["ok"] is True, again
 
 

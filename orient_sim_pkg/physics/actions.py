@@ -8,19 +8,24 @@ below the table → ``part_left_jaws``.
 
 - :func:`rotate`: jaws held open, the wrist turns to the target; a jaw touching the part on the
   way → ``jaw_hit_part``. On arrival the wrist is set exactly on the target.
-- :func:`close`: float joint free, both jaws closing at ``jaw_speed`` with force ``jaw_force``;
-  done when both jaws touch the part and over ``settle_time`` the gap changed by less than
+- :func:`close`: the floating-mount squeeze (:func:`_set_closing_mode`, contacts read every
+  step): jaws close at ``jaw_speed`` (slowing to ``squeeze_speed`` within ``NEAR_PART`` of the
+  part); the first jaw to touch stands still while the other comes on; with both touching the
+  float is free and both press with ``jaw_force`` at no more than ``squeeze_speed``. Done when
+  both jaws touch the part and over ``settle_time`` the gap changed by less than
   ``settle_gap_tol`` and the part's yaw by less than ``settle_yaw_tol``; then the float is put
   back on the jaws' midpoint (:meth:`FeederWorld.balance_jaws`). The gap falling below
   ``MIN_GAP`` → ``nothing_between_jaws``.
 - :func:`open_jaws`: float locked, both jaws open symmetrically about their midpoint to
-  ``open_half`` at ``open_speed``; then the
-  wrist is moved onto the jaws' midpoint (push and float back to 0) without moving the jaws —
-  the robot re-centring on where it let go of the part, which it knows from its own joints.
-- :func:`push`: float locked, jaws held, the wrist's push joint moves by ``distance`` at
-  ``push_speed`` (the jaw on the (sin α, −cos α) side leads into the part).
-- :func:`retract`: float locked, jaws holding their grip, the push joint moves back to 0 at
-  ``retract_speed``.
+  ``open_half`` at ``open_speed``; then the wrist is moved onto the jaws' midpoint (push and
+  float back to 0) without moving the jaws — the robot re-centring on where it let go of the
+  part, which it knows from its own joints (it does not know where along the jaws the part is).
+- :func:`push`: float locked, jaws held, the wrist's push joint moves by ``distance`` at up to
+  ``push_speed`` (accelerating and braking at ``gripper_accel``); the trailing jaw, on the
+  (sin α, −cos α) side, pushes the part.
+- :func:`retract`: float locked, both jaws still pressing with ``jaw_force`` (a grip, not a
+  position hold, which let the part slip and turn), the push joint moves back to 0 at up to
+  ``retract_speed`` (``gripper_accel`` again).
 """
 
 from __future__ import annotations
@@ -46,6 +51,8 @@ MIN_GAP = 0.0005
 """A closing gap below this (m) means there was nothing between the jaws."""
 POSITION_TOL = 2e-5
 """A prismatic joint within this (m) of its target has arrived."""
+NEAR_PART = 0.003
+"""A closing jaw this close to the part (m) slows to ``squeeze_speed`` before it touches."""
 ANGLE_TOL = 2e-4
 """The wrist within this (rad) of its target has arrived."""
 
@@ -143,14 +150,53 @@ def rotate(world: FeederWorld, target: float, monitor: StepMonitor | None = None
             return run.outcome()
 
 
+def _set_closing_mode(
+    world: FeederWorld, contacts: tuple[bool, bool], near: tuple[bool, bool]
+) -> None:
+    """Motors of the floating mount for the jaws' contacts with the part (jaw A, jaw B) and
+    whether each jaw is within ``NEAR_PART`` of it.
+
+    Neither jaw touching: float held, both jaws close at ``jaw_speed``, slowed to
+    ``squeeze_speed`` within ``NEAR_PART`` of the part (a jaw meeting the part at full speed
+    would knock it away: a velocity-controlled jaw brings the part to its own speed in one
+    step). One jaw touching: that jaw stands still (it only holds the part, with at most
+    ``jaw_force``) and the other closes at twice ``jaw_speed`` (the mount's whole closing rate,
+    as the float would give it); the float is held. Both touching: the float is
+    free and both jaws press with ``jaw_force`` while closing no faster than ``squeeze_speed``
+    (the part turns at the gap's rate divided by the diameter function's slope: fast where
+    that slope is flat, and a fast squeeze there throws or tips it), so the squeeze forces are
+    equal and opposite.
+    """
+    s = world.settings
+    a, b = contacts
+    if a and b:
+        world.motor_velocity(LINK_FLOAT, 0.0, force=0.0)
+        for link in (LINK_JAW_A, LINK_JAW_B):
+            world.motor_velocity(link, -s.squeeze_speed, force=s.jaw_force)
+        return
+    _lock_float(world)
+    free = 2.0 * s.jaw_speed if a or b else s.jaw_speed
+    for link, touching, close_by in ((LINK_JAW_A, a, near[0]), (LINK_JAW_B, b, near[1])):
+        speed = 0.0 if touching else s.squeeze_speed if close_by else free
+        world.motor_velocity(link, -speed, force=s.jaw_force)
+
+
 def close(world: FeederWorld, monitor: StepMonitor | None = None) -> ActionOutcome:
-    """Squeeze: both jaws close with equal force on a free floating mount until still."""
+    """Squeeze: both jaws close with equal force on a floating mount until still.
+
+    The mount is modelled, not left to inertia: a real floating mount's jaw carriage is light
+    and slides freely, so the jaw that touches first stops and the other catches up (the part
+    is not pushed, assumption 7 of the seed paper). Here the carriage has mass, so the first
+    contact would shove the part for as long as the carriage takes to speed up (a push that
+    turns the part down its radius function, across maxima of its diameter function); instead
+    the contacts are read every step and the motors switched (:func:`_set_closing_mode`).
+    """
     s = world.settings
     run = _Run(world, monitor)
     _hold_wrist(world)
-    world.motor_velocity(LINK_FLOAT, 0.0, force=0.0)
-    for link in (LINK_JAW_A, LINK_JAW_B):
-        world.motor_velocity(link, -s.jaw_speed, force=s.jaw_force)
+    contacts = world.jaw_contacts()
+    near = world.jaws_near_part(NEAR_PART)
+    _set_closing_mode(world, contacts, near)
     window = max(2, round(s.settle_time / (CHECK_EVERY * s.time_step)))
     samples: deque[tuple[float, float]] = deque(maxlen=window)
     last_yaw = world.part_pose().yaw
@@ -159,6 +205,11 @@ def close(world: FeederWorld, monitor: StepMonitor | None = None) -> ActionOutco
         fault = run.step()
         if fault is not None:
             return run.outcome(fault)
+        now = world.jaw_contacts()
+        now_near = world.jaws_near_part(NEAR_PART) if not all(now) else (True, True)
+        if now != contacts or now_near != near:
+            contacts, near = now, now_near
+            _set_closing_mode(world, contacts, near)
         if run.steps % CHECK_EVERY:
             continue
         gap = world.readings().gap
@@ -169,7 +220,7 @@ def close(world: FeederWorld, monitor: StepMonitor | None = None) -> ActionOutco
         yaw = world.part_pose().yaw
         unwrapped += math.remainder(yaw - last_yaw, 2.0 * math.pi)
         last_yaw = yaw
-        if not all(world.jaw_contacts()):
+        if not all(contacts):
             samples.clear()
             continue
         samples.append((gap, unwrapped))
@@ -213,6 +264,27 @@ def recentre(world: FeederWorld, open_half: float) -> None:
     _hold_jaws(world, HOLD_FORCE)
 
 
+def _travel(run: _Run, target: float, speed: float) -> ActionOutcome:
+    """Move the push joint to ``target`` (m) on a trapezoidal profile: at most ``speed`` (m/s),
+    accelerating and braking at ``gripper_accel`` (m/s²). An instant jump to full speed would
+    hit whatever the jaws touch or hold with a large inertial force (at 0.5 m/s in one 1 ms
+    step, 500 m/s², more than the grip) and turn the part."""
+    world, s = run.world, run.settings
+    start = world.joint_positions()[LINK_PUSH]
+    total = abs(target - start)
+    while True:
+        travelled = min(total, abs(world.joint_positions()[LINK_PUSH] - start))
+        ramp_up = math.sqrt(2.0 * s.gripper_accel * travelled) + s.gripper_accel * s.time_step
+        ramp_down = math.sqrt(2.0 * s.gripper_accel * (total - travelled))
+        velocity = max(1e-3, min(speed, ramp_up, ramp_down))
+        world.motor_position(LINK_PUSH, target, max_velocity=velocity, force=HOLD_FORCE)
+        fault = run.step()
+        if fault is not None:
+            return run.outcome(fault)
+        if abs(world.joint_positions()[LINK_PUSH] - target) < POSITION_TOL:
+            return run.outcome(check_part(world))
+
+
 def push(world: FeederWorld, distance: float, monitor: StepMonitor | None = None) -> ActionOutcome:
     """Translate the open gripper by ``distance`` (m) along (−sin α, cos α)."""
     s = world.settings
@@ -220,14 +292,7 @@ def push(world: FeederWorld, distance: float, monitor: StepMonitor | None = None
     _hold_wrist(world)
     _lock_float(world)
     _hold_jaws(world, HOLD_FORCE)
-    target = world.joint_positions()[LINK_PUSH] + distance
-    world.motor_position(LINK_PUSH, target, max_velocity=s.push_speed, force=HOLD_FORCE)
-    while True:
-        fault = run.step()
-        if fault is not None:
-            return run.outcome(fault)
-        if abs(world.joint_positions()[LINK_PUSH] - target) < POSITION_TOL:
-            return run.outcome(check_part(world))
+    return _travel(run, world.joint_positions()[LINK_PUSH] + distance, s.push_speed)
 
 
 def retract(world: FeederWorld, monitor: StepMonitor | None = None) -> ActionOutcome:
@@ -236,14 +301,9 @@ def retract(world: FeederWorld, monitor: StepMonitor | None = None) -> ActionOut
     run = _Run(world, monitor)
     _hold_wrist(world)
     _lock_float(world)
-    _hold_jaws(world, s.jaw_force)
-    world.motor_position(LINK_PUSH, 0.0, max_velocity=s.retract_speed, force=HOLD_FORCE)
-    while True:
-        fault = run.step()
-        if fault is not None:
-            return run.outcome(fault)
-        if abs(world.joint_positions()[LINK_PUSH]) < POSITION_TOL:
-            return run.outcome(check_part(world))
+    for link in (LINK_JAW_A, LINK_JAW_B):  # keep squeezing: a grip, not a position hold
+        world.motor_velocity(link, -s.squeeze_speed, force=s.jaw_force)
+    return _travel(run, 0.0, s.retract_speed)
 
 
 def settle(world: FeederWorld, duration: float) -> ActionOutcome:

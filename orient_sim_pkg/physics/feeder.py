@@ -181,12 +181,16 @@ class FeederSim:
         return self._timed(actions.open_jaws(self.world, self._open_half, monitor))
 
     def push(self, distance: float | None, monitor: StepMonitor | None = None) -> ActionOutcome:
-        """Translate the open gripper by ``distance`` m (None: ``push_diameters`` part
-        diameters) along (−sin α, cos α)."""
+        """Translate the open gripper by ``distance`` m along (−sin α, cos α). None: the
+        pushing jaw travels to the wrist's line (the open half gap, which the gripper knows)
+        and then ``push_diameters`` − 1 part diameters on, so the push after contact does not
+        shrink when the jaws open wider (the part's centre of mass is near the wrist: the
+        wrist is re-centred on the jaws after each opening)."""
         if distance is None:
             part = self.world.part
             diameter = part.diameter if part is not None else 0.0
-            distance = self._settings.push_diameters * diameter
+            distance = self._open_half + (self._settings.push_diameters - 1.0) * diameter
+            distance = min(max(distance, 0.0), self._settings.jaw_length)
         if not (math.isfinite(distance) and 0.0 <= distance <= self._settings.jaw_length):
             return ActionOutcome(
                 Fault("bad_command", f"push distance {distance!r} m is not in [0, jaw length]"),

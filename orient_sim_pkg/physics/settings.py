@@ -31,13 +31,15 @@ class ParamSpec:
 
 
 PARAMETERS: tuple[ParamSpec, ...] = (
-    ParamSpec("time_step", 0.001, 0.0002, 0.005, "s", "physics time step"),
+    ParamSpec("time_step", 0.002, 0.0002, 0.005, "s", "physics time step"),
     ParamSpec("solver_iterations", 100, 10, 1000, "", "constraint solver iterations", "int"),
     ParamSpec("jaw_speed", 0.1, 0.002, 0.5, "m/s", "closing speed of each jaw"),
+    ParamSpec("squeeze_speed", 0.02, 0.001, 0.5, "m/s", "closing speed once both jaws touch"),
     ParamSpec("jaw_force", 10.0, 0.5, 50.0, "N", "closing force of each jaw (equal)"),
-    ParamSpec("open_speed", 0.1, 0.002, 1.0, "m/s", "opening speed of each jaw"),
-    ParamSpec("push_speed", 0.1, 0.002, 0.5, "m/s", "gripper speed when pushing"),
-    ParamSpec("retract_speed", 0.2, 0.002, 1.0, "m/s", "gripper speed when retracting"),
+    ParamSpec("open_speed", 0.5, 0.002, 1.0, "m/s", "opening speed of each jaw"),
+    ParamSpec("push_speed", 0.3, 0.002, 0.5, "m/s", "gripper speed when pushing"),
+    ParamSpec("retract_speed", 0.5, 0.002, 1.0, "m/s", "gripper speed when retracting"),
+    ParamSpec("gripper_accel", 2.0, 0.05, 50.0, "m/s^2", "push/retract acceleration"),
     ParamSpec("rotate_speed", 2.0, 0.05, 20.0, "rad/s", "gripper rotation speed"),
     ParamSpec("jaw_friction", 0.0, 0.0, 1.0, "", "part-jaw friction coefficient"),
     ParamSpec("table_friction", 0.4, 0.05, 1.5, "", "part-table friction coefficient"),
@@ -46,8 +48,8 @@ PARAMETERS: tuple[ParamSpec, ...] = (
     ParamSpec("jaw_length", 0.4, 0.05, 2.0, "m", "length of each jaw along its face"),
     ParamSpec("jaw_clearance", 0.01, 0.001, 0.2, "m", "free space beside the part, jaws open"),
     ParamSpec("random_offset", 0.015, 0.0, 0.2, "m", "max distance of a random placement"),
-    ParamSpec("push_diameters", 2.0, 0.1, 10.0, "", "default push distance, part diameters"),
-    ParamSpec("settle_time", 0.3, 0.05, 5.0, "s", "window in which a squeeze must be still"),
+    ParamSpec("push_diameters", 1.8, 0.1, 10.0, "", "push: half open gap + (this-1) diameters"),
+    ParamSpec("settle_time", 0.15, 0.05, 5.0, "s", "window in which a squeeze must be still"),
     ParamSpec("settle_gap_tol", 5e-5, 1e-6, 1e-3, "m", "gap change allowed in that window"),
     ParamSpec("settle_yaw_tol", 8.7e-4, 1e-5, 0.05, "rad", "yaw change allowed in that window"),
     ParamSpec("action_timeout", 30.0, 1.0, 600.0, "s", "simulated time limit of one action"),
@@ -61,13 +63,15 @@ _SPECS: Mapping[str, ParamSpec] = {s.name: s for s in PARAMETERS}
 class SimSettings:
     """A validated set of physical settings; see :data:`PARAMETERS` for units and ranges."""
 
-    time_step: float = 0.001
+    time_step: float = 0.002
     solver_iterations: int = 100
     jaw_speed: float = 0.1
+    squeeze_speed: float = 0.02
     jaw_force: float = 10.0
-    open_speed: float = 0.1
-    push_speed: float = 0.1
-    retract_speed: float = 0.2
+    open_speed: float = 0.5
+    push_speed: float = 0.3
+    retract_speed: float = 0.5
+    gripper_accel: float = 2.0
     rotate_speed: float = 2.0
     jaw_friction: float = 0.0
     table_friction: float = 0.4
@@ -76,8 +80,8 @@ class SimSettings:
     jaw_length: float = 0.4
     jaw_clearance: float = 0.01
     random_offset: float = 0.015
-    push_diameters: float = 2.0
-    settle_time: float = 0.3
+    push_diameters: float = 1.8
+    settle_time: float = 0.15
     settle_gap_tol: float = 5e-5
     settle_yaw_tol: float = 8.7e-4
     action_timeout: float = 30.0

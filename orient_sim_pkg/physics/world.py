@@ -328,6 +328,18 @@ class FeederWorld:
             for link in (LINK_JAW_A, LINK_JAW_B)
         )
 
+    def jaws_near_part(self, distance: float) -> tuple[bool, bool]:
+        """Whether jaw A and jaw B are within ``distance`` (m) of the part (touching
+        included), from pybullet's closest points."""
+        c = self._check()
+        if self._part is None:
+            return (False, False)
+        points = pb.getClosestPoints(
+            bodyA=self._gripper, bodyB=self._part, distance=distance, physicsClientId=c
+        )
+        links = {int(p[3]) for p in points}
+        return (LINK_JAW_A in links, LINK_JAW_B in links)
+
     # ------------------------------------------------------------------ gripper
     def joint_positions(self) -> tuple[float, float, float, float, float]:
         """Positions of yaw (rad), push, float, jaw A, jaw B (m)."""

@@ -108,10 +108,23 @@ def measure(
     }
 
 
+def _load(spec: str) -> Part:
+    """One of :data:`PARTS`, else a shipped part's name or a part file (planner's resolver)."""
+    if spec in PARTS:
+        return PARTS[spec]
+    from orient_planner_pkg.parts import resolve_part
+
+    return Part.from_dict(resolve_part(spec).to_dict())
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Parse arguments, measure, print JSON; exit 0."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--part", choices=sorted(PARTS), default="fourgon")
+    ap.add_argument(
+        "--part",
+        default="fourgon",
+        help=f"{', '.join(sorted(PARTS))}, a shipped part's name (e.g. t_slot) or a part file",
+    )
     ap.add_argument("--action", choices=("squeeze", "push_grasp"), default="squeeze")
     ap.add_argument("--yaws", type=int, default=360)
     ap.add_argument("--offset", type=float, default=0.015, help="max COM offset (m)")
@@ -125,7 +138,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         name, _, value = item.partition("=")
         overrides[name] = int(value) if name == "solver_iterations" else float(value)
     result = measure(
-        PARTS[args.part],
+        _load(args.part),
         args.action,
         args.yaws,
         args.offset,

@@ -25,6 +25,7 @@ from sim_cases import (
     squeeze_tf,
 )
 
+from orient_msgs_json import Part
 from orient_sim_pkg.physics.feeder import FeederSim
 from orient_sim_pkg.physics.settings import SimSettings
 
@@ -171,3 +172,58 @@ def test_bad_push_distances_are_refused_as_bad_commands(sim: FeederSim) -> None:
     for distance in (-0.01, float("inf"), 5.0):
         outcome = sim.push(distance)
         assert outcome.fault is not None and outcome.fault.code == "bad_command"
+
+
+T_SLOT = Part(
+    vertices=((-30, 0), (30, 0), (30, 10), (8, 10), (8, 45), (-8, 45), (-8, 10), (-30, 10)),
+    name="T slot",
+)
+
+
+@pytest.mark.parametrize("position", [(0.0, 0.0), (-0.01, -0.005)])
+def test_squeezes_of_the_t_slot_just_past_a_maximum_turn_away_from_it(
+    sim: FeederSim, position: tuple[float, float]
+) -> None:
+    # ψ 2–5° past the maximum of d at 139.82° goes to the minimum at 180°; a jaw that touched
+    # first and pushed turned it back over the maximum to 122.15° (a plan then ended 90° off).
+    tf = squeeze_tf(T_SLOT)
+    for deg in (142.0, 145.0, 322.0, 325.0):
+        placed = sim.reset(T_SLOT, yaw=math.radians(deg), position=position)
+        outcome = sim.close()
+        assert outcome.ok, outcome.fault
+        error = float(angle_error(sim.part_pose().yaw, tf(placed.yaw)))
+        assert error < TWO_DEG, (deg, math.degrees(error))
+
+
+def test_the_push_speeds_up_and_brakes_no_faster_than_the_gripper_acceleration() -> None:
+    settings = SimSettings()
+    sim = FeederSim(settings)
+    try:
+        sim.reset(RECTANGLE, yaw=0.0, position=(0.0, 0.0))
+        world = sim.world
+        speeds: list[float] = []
+        step = world.step
+
+        def sampled_step() -> None:
+            step()
+            speeds.append(world.joint_velocities()[1])
+
+        world.step = sampled_step  # type: ignore[method-assign]
+        assert sim.push(0.05).ok
+        world.step = step  # type: ignore[method-assign]
+    finally:
+        sim.shutdown()
+    accel = np.abs(np.diff([0.0, *speeds])) / settings.time_step
+    assert max(speeds) <= settings.push_speed * 1.05
+    assert float(np.max(accel)) < 2.0 * settings.gripper_accel, float(np.max(accel))
+
+
+def test_retracting_with_the_part_in_the_jaws_does_not_turn_it(sim: FeederSim) -> None:
+    rng = np.random.default_rng(5)
+    for yaw in (0.4, 1.9, 3.3, 5.0):
+        place_off_centre(sim, FOURGON, yaw, rng)
+        assert sim.push(None).ok
+        assert sim.close().ok
+        before = sim.part_pose().yaw
+        assert sim.retract().ok
+        assert float(angle_error(sim.part_pose().yaw, before)) < math.radians(0.5)
