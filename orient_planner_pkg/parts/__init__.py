@@ -1,25 +1,21 @@
-"""Part documents: reading part files, and the part files shipped with orient-cell.
+"""Part files: reading them, and the part files shipped with orient-cell.
 
-A part document is ``{"name": str?, "vertices": [[x, y], ...], "units": "mm"|"cm"|"m"|"in"?,
+A part file holds one part document, the contract ``orient_msgs_json.Part``:
+``{"name": str?, "vertices": [[x, y], ...], "units": "mm"|"cm"|"m"|"in"?,
 "center_of_mass": [x, y]?}``, lengths in ``units`` (default millimetres), vertices of a simple
 polygon in either orientation.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import json
-from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
-from typing import Any
 
-import numpy as np
-from numpy.typing import NDArray
+from orient_msgs_json import ContractError, Part
 
 from ..core.errors import InvalidPartError
-
-#: Metres per unit for every length unit a part document may use.
-METRES_PER_UNIT = {"mm": 1e-3, "cm": 1e-2, "m": 1.0, "in": 0.0254}
 
 
 class PartFileError(InvalidPartError):
@@ -28,64 +24,8 @@ class PartFileError(InvalidPartError):
     code = "invalid_part_file"
 
 
-@dataclass(frozen=True, eq=False)
-class PartDocument:
-    """A part as given by a user, before validation of its geometry.
-
-    Attributes:
-        name: a label for logs and plots.
-        vertices: (n, 2) in ``units``.
-        units: one of ``METRES_PER_UNIT``.
-        center_of_mass: (2,) in ``units``, or ``None`` for the polygon's area centroid.
-    """
-
-    name: str
-    vertices: NDArray[np.float64]
-    units: str = "mm"
-    center_of_mass: NDArray[np.float64] | None = None
-
-    @property
-    def metres_per_unit(self) -> float:
-        return METRES_PER_UNIT[self.units]
-
-    def to_dict(self) -> dict[str, Any]:
-        doc: dict[str, Any] = {
-            "name": self.name,
-            "vertices": self.vertices.tolist(),
-            "units": self.units,
-        }
-        if self.center_of_mass is not None:
-            doc["center_of_mass"] = self.center_of_mass.tolist()
-        return doc
-
-    @classmethod
-    def from_dict(cls, doc: Any, *, default_name: str = "part") -> PartDocument:
-        """Read a part document (a parsed JSON object).
-
-        Raises:
-            PartFileError: not an object, no ``vertices``, an unknown unit, bad numbers.
-        """
-        if not isinstance(doc, dict):
-            raise PartFileError("a part document must be a JSON object", field="part")
-        if "vertices" not in doc:
-            raise PartFileError("the part document has no 'vertices'", field="vertices")
-        units = doc.get("units", "mm")
-        if units not in METRES_PER_UNIT:
-            raise PartFileError(
-                f"unknown unit {units!r}: use one of {sorted(METRES_PER_UNIT)}", field="units"
-            )
-        try:
-            vertices = np.asarray(doc["vertices"], dtype=float)
-            com = doc.get("center_of_mass")
-            com_arr = None if com is None else np.asarray(com, dtype=float)
-        except (TypeError, ValueError) as err:
-            raise PartFileError(f"the part's coordinates are not numbers: {err}") from err
-        name = doc.get("name", default_name)
-        return cls(name=str(name), vertices=vertices, units=units, center_of_mass=com_arr)
-
-
-def load_part(path: str | Path) -> PartDocument:
-    """Read a part file.
+def load_part(path: str | Path) -> Part:
+    """Read a part file; a part without a name is named after the file.
 
     Raises:
         PartFileError: the file is missing, not JSON, or not a part document.
@@ -99,7 +39,11 @@ def load_part(path: str | Path) -> PartDocument:
         doc = json.loads(text)
     except json.JSONDecodeError as err:
         raise PartFileError(f"{str(p)!r} is not JSON: {err}") from err
-    return PartDocument.from_dict(doc, default_name=p.stem)
+    try:
+        part = Part.from_dict(doc)
+    except ContractError as err:
+        raise PartFileError(f"{str(p)!r} is not a part document: {err}") from err
+    return part if part.name is not None else dataclasses.replace(part, name=p.stem)
 
 
 def builtin_part_names() -> list[str]:
@@ -119,12 +63,12 @@ def builtin_part_path(name: str) -> Path:
     return Path(str(resources.files(__name__).joinpath(f"{name}.json")))
 
 
-def load_builtin_part(name: str) -> PartDocument:
+def load_builtin_part(name: str) -> Part:
     """Read a shipped part file by name (see :func:`builtin_part_names`)."""
     return load_part(builtin_part_path(name))
 
 
-def resolve_part(spec: str) -> PartDocument:
+def resolve_part(spec: str) -> Part:
     """A part from a file path, or from a built-in part's name when no such file exists."""
     if Path(spec).exists() or spec.endswith(".json"):
         return load_part(spec)

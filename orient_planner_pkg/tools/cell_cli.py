@@ -28,7 +28,7 @@ from pathlib import Path
 from types import FrameType
 from typing import Any
 
-from orient_msgs_json import ContractError, Part
+from orient_msgs_json import Part
 from orient_planner_pkg.execution.errors import InvalidActionError
 from orient_planner_pkg.execution.sequence import normalize_action
 from orient_planner_pkg.launch.cell import (
@@ -84,12 +84,12 @@ def load_part(spec: str) -> Part:
     Raises:
         PartFileError: missing, unreadable or invalid.
     """
+    from orient_planner_pkg.parts import PartFileError as UnreadablePart
     from orient_planner_pkg.parts import resolve_part
 
     try:
-        doc = resolve_part(spec).to_dict()
-        return Part.from_dict(doc)
-    except (ContractError, ValueError) as err:
+        return resolve_part(spec)
+    except UnreadablePart as err:
         raise PartFileError(f"part {spec!r}: {err}") from err
 
 

@@ -7,18 +7,17 @@ planner service could not be reached.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-import numpy as np
-
-from orient_msgs_json import ContractError
+from orient_msgs_json import ContractError, Part
 
 from ..core import OrientError, Plan, plan, transfer_function
-from ..parts import PartDocument, PartFileError, resolve_part
+from ..parts import PartFileError, resolve_part
 
 EXIT_OK = 0
 EXIT_UNAVAILABLE = 1
@@ -63,18 +62,17 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _part_from_args(args: argparse.Namespace) -> PartDocument:
+def _part_from_args(args: argparse.Namespace) -> Part:
     if args.vertices is not None:
-        doc = PartDocument(
-            name="vertices", vertices=np.asarray(_parse_pairs(args.vertices, "vertices"))
-        )
+        pairs = _parse_pairs(args.vertices, "vertices")
+        doc = Part(vertices=tuple((x, y) for x, y in pairs), name="vertices")
     else:
         doc = resolve_part(args.part)
     if args.com is not None:
         com = _parse_pairs(args.com.replace(" ", ""), "com")
         if len(com) != 1:
             raise PartFileError("--com must be one 'X,Y' pair", field="center_of_mass")
-        doc = PartDocument(doc.name, doc.vertices, doc.units, np.asarray(com[0]))
+        doc = dataclasses.replace(doc, center_of_mass=(com[0][0], com[0][1]))
     return doc
 
 
@@ -101,11 +99,11 @@ def format_plan(result: Plan, part_name: str) -> str:
     return "\n".join(lines)
 
 
-def _plan_in_process(doc: PartDocument, action: str) -> Plan:
+def _plan_in_process(doc: Part, action: str) -> Plan:
     return plan(doc.vertices, action, doc.center_of_mass)
 
 
-def _plan_via_service(doc: PartDocument, action: str, timeout: float) -> Plan:
+def _plan_via_service(doc: Part, action: str, timeout: float) -> Plan:
     from ..client import plan_via_service  # rclpy only when asked for
 
     return plan_via_service(doc.to_dict(), action, timeout)
@@ -134,7 +132,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.json:
         print(json.dumps(result.to_dict()))
     else:
-        print(format_plan(result, doc.name))
+        print(format_plan(result, doc.name or "part"))
         if args.plot is not None:
             print(f"figure: {args.plot}")
     return EXIT_OK

@@ -114,7 +114,7 @@ def _load(spec: str) -> Part:
         return PARTS[spec]
     from orient_planner_pkg.parts import resolve_part
 
-    return Part.from_dict(resolve_part(spec).to_dict())
+    return resolve_part(spec)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
