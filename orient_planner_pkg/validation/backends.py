@@ -11,6 +11,7 @@ import multiprocessing
 import os
 import socket
 import sys
+import time
 from collections.abc import Callable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from typing import Any, Literal
@@ -123,9 +124,17 @@ def _process_chunks(
                 future.cancel()
 
 
+#: What an HTTP/2 client sends first (RFC 9113 §3.4), then an empty SETTINGS frame.
+_H2_PREFACE = b"PRI * HTTP/2.0\r\n\r\nSM\r\n\r\n" + bytes([0, 0, 0, 4, 0, 0, 0, 0, 0])
+_H2_SETTINGS = 4
+
+
 def check_reachable(address: str, timeout: float = CONNECT_TIMEOUT) -> None:
-    """Raise ClusterUnreachableError unless ``address``'s port accepts a TCP connection within
-    ``timeout`` s (``auto`` is left to Ray, which looks for a cluster started on this host)."""
+    """Raise ClusterUnreachableError unless a gRPC server (a Ray GCS or client server) answers
+    at ``address`` within ``timeout`` s in all: the port must accept a TCP connection and
+    answer the HTTP/2 preface with a SETTINGS frame, so a port that accepts and stays silent is
+    caught here too, not after ``ray.init``'s own long wait. ``auto`` is left to Ray (it looks
+    for a cluster started on this host)."""
     if address in ("auto", "local"):
         return
     text = address
@@ -142,15 +151,30 @@ def check_reachable(address: str, timeout: float = CONNECT_TIMEOUT) -> None:
             raise ClusterUnreachableError(
                 f"cluster address {address!r} is not host:port", field="address"
             ) from err
+    deadline = time.monotonic() + timeout
     try:
-        with socket.create_connection((host.strip("[]"), port), timeout=timeout):
-            pass
-    except OSError as err:
+        with socket.create_connection((host.strip("[]"), port), timeout=timeout) as conn:
+            conn.settimeout(max(0.05, deadline - time.monotonic()))
+            conn.sendall(_H2_PREFACE)
+            head = b""
+            while len(head) < 9:
+                chunk = conn.recv(9 - len(head))
+                if not chunk:
+                    break
+                head += chunk
+    except OSError as err:  # refused, unroutable, timed out
+        reason = "no answer" if isinstance(err, TimeoutError) else (err.strerror or str(err))
         raise ClusterUnreachableError(
-            f"no Ray cluster answers at {address} (port {port}): {err.strerror or err} "
+            f"no Ray cluster answers at {address} (port {port}): {reason} "
             f"(waited at most {timeout:g} s)",
             field="address",
         ) from err
+    if len(head) < 9 or head[3] != _H2_SETTINGS:
+        raise ClusterUnreachableError(
+            f"no Ray cluster answers at {address} (port {port}): the port is open but does "
+            f"not speak gRPC (waited at most {timeout:g} s)",
+            field="address",
+        )
 
 
 def _import_ray() -> Any:
