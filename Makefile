@@ -32,6 +32,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/service.py
 	$(BIN)/python bench/cell.py
 	$(BIN)/python bench/recorder.py
+	$(BIN)/python bench/validate.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info

@@ -76,7 +76,15 @@ def draw_validation(report: Report, path: Path | str) -> Path:
     if len(err):
         top_err = max(float(err.max()), 2 * tol, 0.1)
         bins = np.linspace(0.0, top_err, 60)
-        bottom.hist(err, bins=bins, color="tab:green", log=True)
+        hit = err <= tol
+        bottom.hist(
+            [err[hit], err[~hit]],
+            bins=bins,
+            color=["tab:green", "tab:red"],
+            label=["hit", "off prediction"],
+            stacked=True,
+            log=True,
+        )
         bottom.axvline(tol, color="tab:red", lw=1, ls="--", label=f"hit limit {tol:g}°")
         bottom.legend(fontsize=8)
     bottom.set_xlabel("distance of the final yaw from the predicted set (deg)")

@@ -46,8 +46,7 @@ EXIT_REFUSED = 3
 #: A coarser, faster physics (``--physics-profile fast``); its agreement with the cell's
 #: settings is measured by bench/validate.py.
 FAST_PHYSICS: dict[str, float] = {
-    "time_step": 0.005,
-    "solver_iterations": 50,
+    "time_step": 0.004,
     "jaw_speed": 0.3,
     "open_speed": 1.0,
     "rotate_speed": 10.0,
@@ -311,7 +310,7 @@ def validate(job: ValidationJob, args: argparse.Namespace, label: str) -> Report
         if bar is not None:
             bar.close()
     wall = time.perf_counter() - started
-    workers = args.workers or default_workers()
+    workers = None if args.address is not None else (args.workers or default_workers())
     return Report(job, outcomes, args.backend, workers, wall)
 
 

@@ -16,12 +16,13 @@ from .statistics import wilson_interval
 
 @dataclass(frozen=True)
 class Report:
-    """The job, its outcomes and how it ran (``backend``, ``workers``, wall time in s)."""
+    """The job, its outcomes and how it ran (``backend``, ``workers``: None when a cluster
+    decided, wall time in s)."""
 
     job: ValidationJob
     outcomes: Outcomes
     backend: str
-    workers: int
+    workers: int | None
     wall_s: float
 
     @property
@@ -101,7 +102,8 @@ class Report:
         )
         lines = [
             f"part: {job.part_name}   action: {job.action.value}   mode: {job.mode}   "
-            f"backend: {self.backend} ({self.workers} workers)",
+            f"backend: {self.backend} "
+            + ("(cluster)" if self.workers is None else f"({self.workers} workers)"),
             "plan (deg): " + ", ".join(f"{math.degrees(a):.2f}" for a in job.jaw_angles),
             f"predicted final yaws (deg): {finals}   (hit: within ±"
             f"{math.degrees(job.yaw_tolerance):g}°)",
