@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.ticker import NullFormatter, ScalarFormatter
 
 from ..validation.outcomes import CAUSES, CODE, distance_to_prediction
 from ..validation.report import Report
@@ -85,6 +86,8 @@ def draw_validation(report: Report, path: Path | str) -> Path:
             stacked=True,
             log=True,
         )
+        bottom.yaxis.set_major_formatter(ScalarFormatter())
+        bottom.yaxis.set_minor_formatter(NullFormatter())
         bottom.axvline(tol, color="tab:red", lw=1, ls="--", label=f"hit limit {tol:g}°")
         bottom.legend(fontsize=8)
     bottom.set_xlabel("distance of the final yaw from the predicted set (deg)")
@@ -95,7 +98,10 @@ def draw_validation(report: Report, path: Path | str) -> Path:
 
 
 def draw_catalogue(
-    names: Sequence[str], reports: Sequence[Report | None], path: Path | str
+    names: Sequence[str],
+    reports: Sequence[Report | None],
+    path: Path | str,
+    title: str = "validation of the catalogue",
 ) -> Path:
     """Write a PNG of each part's success rate with its 95 % interval (a refused part: no bar)."""
     fig = Figure(figsize=(8, 0.45 * len(names) + 1.6), layout="constrained")
@@ -118,14 +124,14 @@ def draw_catalogue(
             lw=1,
         )
         ax.text(
-            101, y, f"{100 * rate:.1f}%  [{100 * lo:.1f}, {100 * hi:.1f}]", va="center", fontsize=8
+            102, y, f"{100 * rate:.2f}%  [{100 * lo:.2f}, {100 * hi:.2f}]", va="center", fontsize=8
         )
     ax.set_yticks(ys, labels=list(names), fontsize=8)
     ax.invert_yaxis()
-    ax.set_xlim(0, 125)
+    ax.set_xlim(0, 145)
     ax.set_xticks(range(0, 101, 20))
     ax.set_xlabel("success rate (%), 95% Wilson interval")
-    ax.set_title("validation of the catalogue", fontsize=10)
+    ax.set_title(title, fontsize=9)
     target = Path(path)
     fig.savefig(target, dpi=110)
     return target

@@ -382,7 +382,10 @@ def _catalogue(args: argparse.Namespace) -> int:
     if args.plot is not None:
         from ..plotting.validation_figure import draw_catalogue
 
-        draw_catalogue(names, reports, args.plot)
+        mode = f"{args.mode}, {options.samples} samples per part, seed {options.seed}"
+        tol = f"vertices ±{options.tolerance:g}, centre of mass ±{options.com_tolerance:g}"
+        plans = "nominal plans" if args.nominal_plan else "class plans"
+        draw_catalogue(names, reports, args.plot, f"{args.catalogue.name}: {mode}; {tol}; {plans}")
     table = catalogue_table(rows)
     if args.report is not None:
         extra = f"\n![success rates]({args.plot.name})\n" if args.plot is not None else ""
