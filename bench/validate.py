@@ -18,6 +18,7 @@ import argparse
 import json
 import math
 import os
+import resource
 import sys
 import time
 from pathlib import Path
@@ -55,6 +56,19 @@ def _timed(job, **kwargs: Any) -> tuple[float, Any]:
     return time.perf_counter() - started, out
 
 
+def _children_cpu() -> float:
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
+def _pool(job) -> tuple[float, float, Any]:
+    """Wall time and CPU time (this process and its reaped workers) of a two-worker run."""
+    wall, cpu, kids = time.perf_counter(), time.process_time(), _children_cpu()
+    out = run_job(job, workers=2)
+    used = time.process_time() - cpu + _children_cpu() - kids
+    return time.perf_counter() - wall, used, out
+
+
 def _cpu(job) -> tuple[float, float, Any]:
     """Wall and process CPU time of a one-worker run (in this process)."""
     wall, cpu = time.perf_counter(), time.process_time()
@@ -86,7 +100,7 @@ def main() -> int:
     for profile in ("cell", "fast"):
         fast = profile == "fast"
         a, cpu, one = _cpu(_job("physics", n_phys, fast))
-        b, two = _timed(_job("physics", n_phys, fast), workers=2)
+        b, cpu2, two = _pool(_job("physics", n_phys, fast))
         if one.digest() != two.digest():
             raise SystemExit(f"physics ({profile}): 1 and 2 workers disagree")
         digests[profile] = one
@@ -96,6 +110,9 @@ def main() -> int:
             "trials_per_cpu_s_1_worker": n_phys / cpu,
             "trials_per_s_2_workers": n_phys / b,
             "scaling_efficiency_1_to_2": (a / b) / 2.0,
+            # CPU spent per trial alone against with two workers: what parallelism costs,
+            # whatever the load
+            "cpu_efficiency_1_to_2": cpu / cpu2,
             "successes": one.count("ok"),
         }
     cell, fast_out = digests["cell"], digests["fast"]
@@ -147,7 +164,8 @@ def main() -> int:
         )
         print(
             f"| scaling 1 → 2 workers ({profile}) | "
-            f"{100 * q['scaling_efficiency_1_to_2']:.0f}% | ≥ 85% |"
+            f"{100 * q['scaling_efficiency_1_to_2']:.0f}% wall, "
+            f"{100 * q['cpu_efficiency_1_to_2']:.0f}% CPU | ≥ 85% |"
         )
     f = p["fast_vs_cell"]
     print(

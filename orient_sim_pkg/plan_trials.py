@@ -42,6 +42,33 @@ def job_settings(job: ValidationJob) -> SimSettings:
     return SimSettings.from_mapping({**dict(job.sim_overrides), "part_thickness": job.thickness})
 
 
+def preflight(job: ValidationJob) -> None:
+    """Check once, before any worker starts, that the job's settings are valid and that its
+    part, placed anywhere its instances can be, lies between the jaws.
+
+    Raises:
+        InvalidJobError: a setting is out of range, or the part is too large for the jaws.
+    """
+    from orient_planner_pkg.validation.errors import InvalidJobError
+    from orient_planner_pkg.validation.sampling import PLACEMENT_OFFSET
+
+    from .physics.part_body import part_body
+
+    try:
+        settings = job_settings(job)
+        body = part_body(job.part, thickness=settings.part_thickness, density=1000.0)
+    except SimError as err:
+        raise InvalidJobError(err.message, field=err.field) from err
+    k = job.part.metres_per_unit
+    reach = PLACEMENT_OFFSET + body.radius + (job.vertex_tolerance + job.com_tolerance) * k
+    if reach > settings.jaw_length / 2.0:
+        raise InvalidJobError(
+            f"the part reaches {reach:.3f} m from the wrist, beyond the jaws' half length "
+            f"{settings.jaw_length / 2.0:.3f} m (--set jaw_length=… up to 2 m)",
+            field="part",
+        )
+
+
 def _simulator(settings: SimSettings) -> FeederSim:
     global _sim, _trials
     if _sim is None or _trials >= REBUILD_EVERY:

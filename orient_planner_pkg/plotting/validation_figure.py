@@ -17,6 +17,9 @@ from matplotlib.ticker import NullFormatter, ScalarFormatter
 from ..validation.outcomes import CAUSES, CODE, distance_to_prediction
 from ..validation.report import Report
 
+#: At most this many samples are drawn as points (evenly by index); the histogram has all.
+MAX_POINTS = 20_000
+
 COLOURS = {
     "ok": "tab:green",
     "off_prediction": "tab:red",
@@ -43,11 +46,15 @@ def draw_validation(report: Report, path: Path | str) -> Path:
             top.axhspan(a - tol + shift, b + tol + shift, color="tab:blue", alpha=0.12, lw=0)
             top.axhspan(a + shift, b + shift, color="tab:blue", alpha=0.35, lw=0.8)
     yaws = np.degrees(out.final_yaw)
+    shown = np.zeros(len(out), dtype=bool)
+    shown[:: max(1, -(-len(out) // MAX_POINTS))] = True
+    shown |= out.cause != CODE["ok"]  # every miss is drawn
     for cause in CAUSES:
         if cause == "skipped":
             continue
-        pick = out.cause == CODE[cause]
-        if not pick.any():
+        count = int(np.sum(out.cause == CODE[cause]))
+        pick = (out.cause == CODE[cause]) & shown
+        if not count:
             continue
         y = yaws[pick]
         # faults have no final yaw: draw them on the lower edge
@@ -57,7 +64,7 @@ def draw_validation(report: Report, path: Path | str) -> Path:
             y,
             s=6 if cause == "ok" else 14,
             color=COLOURS[cause],
-            label=f"{cause} ({int(pick.sum())})",
+            label=f"{cause} ({count})",
             zorder=3,
         )
     top.set_ylim(-15, 365)

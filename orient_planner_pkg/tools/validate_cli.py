@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 import time
 from collections.abc import Sequence
@@ -295,7 +296,30 @@ def make_job(
     return job_for_plan(doc, planned, **options.job_options())
 
 
+def _import_pybullet_quietly() -> None:
+    """pybullet prints its build time on stderr when first imported (from C): import it with
+    file descriptor 2 on /dev/null, so an error stays one line and stderr holds only ours."""
+    if "pybullet" in sys.modules:
+        return
+    sys.stderr.flush()
+    saved = os.dup(2)
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, 2)
+        import pybullet  # noqa: F401
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+        os.close(devnull)
+
+
 def validate(job: ValidationJob, args: argparse.Namespace, label: str) -> Report:
+    """Run one job with the command line's backend and workers, with a progress bar."""
+    if job.mode == "physics":
+        _import_pybullet_quietly()
+        from orient_sim_pkg.plan_trials import preflight
+
+        preflight(job)
     bar = ProgressBar(label) if not args.no_progress else None
     started = time.perf_counter()
     try:

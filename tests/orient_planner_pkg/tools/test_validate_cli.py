@@ -189,3 +189,11 @@ def test_a_catalogue_gives_one_table_and_figure_and_names_a_bad_file(tmp_path: P
         "house.json",
         "rectangle.json",
     ]
+
+
+def test_a_part_too_large_for_the_jaws_is_refused_before_any_trial(tmp_path: Path) -> None:
+    big = tmp_path / "plate.json"
+    big.write_text(json.dumps({"vertices": [[0, 0], [400, 0], [400, 200], [0, 200]]}))
+    done = run(str(big), "--samples", "10")
+    assert done.returncode == 2
+    assert done.stderr.startswith("error: the part reaches 0.239 m from the wrist")
