@@ -86,12 +86,14 @@ def main() -> int:
     rows: dict[str, Any] = {"load_average_start": os.getloadavg()}
 
     run_job(_job("math", 500), workers=1)  # warm imports
-    t1, out1 = _timed(_job("math", n_math), workers=1)
+    t1, c1, out1 = _cpu(_job("math", n_math))
     t2, out2 = _timed(_job("math", n_math), workers=2)
-    assert out1.digest() == out2.digest()
+    if out1.digest() != out2.digest():
+        raise SystemExit("math: 1 and 2 workers disagree")
     rows["math"] = {
         "samples": n_math,
         "per_s_1_worker": n_math / t1,
+        "per_cpu_s_1_worker": n_math / c1,
         "per_s_2_workers": n_math / t2,
     }
 
@@ -137,17 +139,23 @@ def main() -> int:
             ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
         init_s = time.perf_counter() - started
         job = _job("physics", n_phys, fast=True)
+        # the first tasks start Ray's worker processes (fresh interpreters: numpy, shapely,
+        # pybullet imported, a world built); later jobs of the session reuse them
+        cold_s, _ = _timed(_job("physics", 4, fast=True, seed=99), backend="ray", chunk_size=1)
         local_s, local = _timed(job, workers=2)
         ray_s, on_ray = _timed(job, backend="ray", workers=2)
         ray.shutdown()
         rows["ray"] = {
             "init_s": init_s,
+            "first_4_trials_cold_s": cold_s,
             "physics_fast_2_workers_local_s": local_s,
             "physics_fast_2_workers_ray_s": ray_s,
             "overhead": ray_s / local_s - 1.0,
             "same_digest": local.digest() == on_ray.digest(),
         }
     rows["load_average_end"] = os.getloadavg()
+    RESULTS.parent.mkdir(exist_ok=True)
+    RESULTS.write_text(json.dumps(rows, indent=1) + "\n")
 
     m, p = rows["math"], rows["physics"]
     print("| measure | value | target |\n| --- | ---: | --- |")
@@ -160,7 +168,8 @@ def main() -> int:
         q = p[profile]
         print(
             f"| physics trials/s per worker ({profile} settings, 4-step squeeze) | "
-            f"{q['trials_per_s_1_worker']:.2f} | ≥ 5 |"
+            f"{q['trials_per_s_1_worker']:.2f} ({q['trials_per_cpu_s_1_worker']:.2f} per "
+            f"CPU-second; {q['successes']}/{q['trials']} hits) | ≥ 5 |"
         )
         print(
             f"| scaling 1 → 2 workers ({profile}) | "
@@ -178,12 +187,13 @@ def main() -> int:
             f"| Ray overhead vs local processes (2 workers, physics) | "
             f"{100 * r['overhead']:+.0f}% (same digest: {r['same_digest']}) | within 20% |"
         )
-        print(f"| ray.init (once per session) | {r['init_s']:.1f} s | |")
+        print(
+            f"| ray.init, then the first 4 trials (once per session) | {r['init_s']:.1f} s, "
+            f"{r['first_4_trials_cold_s']:.1f} s | |"
+        )
     la, lb = rows["load_average_start"], rows["load_average_end"]
     cores = os.cpu_count()
     print(f"\nload average (1 min) at start {la[0]:.1f}, at end {lb[0]:.1f}, on {cores} cores")
-    RESULTS.parent.mkdir(exist_ok=True)
-    RESULTS.write_text(json.dumps(rows, indent=1) + "\n")
     return 0
 
 
