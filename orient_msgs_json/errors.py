@@ -77,6 +77,20 @@ class InvalidJsonError(ContractError):
     code = "invalid_json"
 
 
+class DuplicateKeyError(InvalidJsonError):
+    """An object names the same key twice (RFC 8259 leaves its meaning open: refused, never
+    resolved by taking one of the two)."""
+
+    code = "duplicate_key"
+
+
+class NestingTooDeepError(InvalidJsonError):
+    """Arrays and objects nested deeper than the reader takes (no document of ours nests
+    more than a few levels)."""
+
+    code = "nested_too_deeply"
+
+
 class InvalidDocumentError(ContractError):
     """The JSON does not validate against the document's schema."""
 

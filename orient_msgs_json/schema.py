@@ -24,11 +24,14 @@ from ._fast_check import Check, Compiler, Unsupported, is_json_number
 from .errors import (
     ContractError,
     DocumentTooLargeError,
+    DuplicateKeyError,
     InvalidDocumentError,
     InvalidJsonError,
+    NestingTooDeepError,
     NonFiniteNumberError,
     NumberTooLargeError,
     UnknownActionError,
+    quoted,
 )
 
 SCHEMA_VERSION = 1
@@ -150,19 +153,26 @@ def _describe(error: jsonschema.exceptions.ValidationError) -> tuple[str, str]:
 
 
 def check_finite(value: Any, path: tuple[object, ...] = ()) -> None:
-    """Raise :class:`NonFiniteNumberError` at the first NaN or infinite float in ``value``."""
+    """Raise :class:`NonFiniteNumberError` at the first NaN or infinite float in ``value``, and
+    :class:`NumberTooLargeError` at the first integer no double holds (a document built in
+    Python may hold any int)."""
     if isinstance(value, float):
         if not math.isfinite(value):
             raise NonFiniteNumberError(
                 f"{value!r} is not a finite number", pointer=pointer_of(path)
             )
+    elif type(value) is int:
+        check_number_range(value, path)
     elif isinstance(value, list | tuple):
         for i, item in enumerate(value):
             t = type(item)
             if t is float:
                 if not math.isfinite(item):
                     check_finite(item, (*path, i))
-            elif t is not int and t is not str and t is not bool and item is not None:
+            elif t is int:
+                if not -_DOUBLE_MAX <= item <= _DOUBLE_MAX:
+                    check_number_range(item, (*path, i))
+            elif t is not str and t is not bool and item is not None:
                 check_finite(item, (*path, i))
     elif isinstance(value, Mapping):
         for key, item in value.items():
@@ -276,7 +286,9 @@ def check_number_range(value: Any, path: tuple[object, ...] = ()) -> None:
     if type(value) is int:
         if abs(value) > _DOUBLE_MAX:
             raise NumberTooLargeError(
-                f"an integer of {len(str(abs(value)))} digits is beyond the range of a double",
+                # str() of an int of over 4300 digits raises: count them from its bits
+                f"an integer of about {int(value.bit_length() * math.log10(2)) + 1} digits is "
+                "beyond the range of a double",
                 pointer=pointer_of(path),
             )
     elif isinstance(value, list | tuple):
@@ -287,15 +299,35 @@ def check_number_range(value: Any, path: tuple[object, ...] = ()) -> None:
             check_number_range(item, (*path, key))
 
 
+def _unique_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    """An object's members as a dict; raises :class:`DuplicateKeyError` for a repeated key."""
+    obj = dict(pairs)
+    if len(obj) != len(pairs):
+        seen: set[str] = set()
+        for key, _ in pairs:
+            if key in seen:
+                raise DuplicateKeyError(f"the key {quoted(key, 80)!r} appears twice in one object")
+            seen.add(key)
+    return obj
+
+
 def parse_json(source: str | bytes | bytearray, *, max_bytes: int | None = None) -> Any:
     """Parse JSON text strictly.
 
-    Raises :class:`DocumentTooLargeError` if the UTF-8 text is longer than ``max_bytes``,
-    :class:`InvalidJsonError` for empty or malformed text, :class:`NonFiniteNumberError`
-    for ``NaN``/``Infinity`` or reals too large for a double, and
+    The size is checked first, before the text is decoded or parsed. Raises
+    :class:`DocumentTooLargeError` if the UTF-8 text is longer than ``max_bytes``,
+    :class:`InvalidJsonError` for empty or malformed text (or text that is not UTF-8),
+    :class:`DuplicateKeyError` for an object with a repeated key, :class:`NestingTooDeepError`
+    for arrays or objects nested deeper than Python's reader goes (about a thousand levels),
+    :class:`NonFiniteNumberError` for ``NaN``/``Infinity`` or reals too large for a double, and
     :class:`NumberTooLargeError` for integers no double holds (including ones with more digits
     than Python's JSON reader converts, 4300).
     """
+    # A str's UTF-8 form is at least as long as the str: a long one is refused unencoded.
+    if max_bytes is not None and len(source) > max_bytes:
+        raise DocumentTooLargeError(
+            f"document is at least {len(source)} bytes, at most {max_bytes} accepted"
+        )
     raw = source.encode("utf-8", "surrogatepass") if isinstance(source, str) else bytes(source)
     if max_bytes is not None and len(raw) > max_bytes:
         raise DocumentTooLargeError(f"document is {len(raw)} bytes, at most {max_bytes} accepted")
@@ -312,18 +344,26 @@ def parse_json(source: str | bytes | bytearray, *, max_bytes: int | None = None)
         return float(name)
 
     try:
-        data = json.loads(text, parse_constant=constant)
+        data = json.loads(text, parse_constant=constant, object_pairs_hook=_unique_keys)
     except json.JSONDecodeError as err:
         raise InvalidJsonError(
             f"not JSON: {err.msg} at line {err.lineno} column {err.colno}"
         ) from err
     except RecursionError as err:
-        raise InvalidJsonError("JSON nested too deeply") from err
+        raise NestingTooDeepError("JSON nested too deeply for the reader") from err
+    except ContractError:  # a repeated key (a ValueError too)
+        raise
     except ValueError as err:  # an integer with more digits than int() converts
         raise NumberTooLargeError(f"a number the JSON reader cannot hold: {err}") from err
     if constants or _HUGE_NUMBER.search(text):
-        check_finite(data)
-        check_number_range(data)
+        try:
+            check_finite(data)
+        except NonFiniteNumberError as err:
+            if constants:
+                raise
+            raise NonFiniteNumberError(
+                "a number beyond the range of a double (1.8e308)", pointer=err.pointer
+            ) from err
     return data
 
 
@@ -339,7 +379,10 @@ def load_document(
     data = source if isinstance(source, Mapping) else parse_json(source, max_bytes=max_bytes)
     if not isinstance(data, Mapping):
         raise InvalidDocumentError(f"expected a JSON object, got {type(data).__name__}", pointer="")
-    validate(data, name, known_finite=parsed)
+    try:
+        validate(data, name, known_finite=parsed)
+    except RecursionError as err:  # a document nested nearly as deep as the reader goes
+        raise NestingTooDeepError("document nested too deeply to check") from err
     return dict(data)
 
 

@@ -15,6 +15,7 @@ from .api import plan
 from .errors import (
     CenterOfMassOutsideError,
     CollinearError,
+    CoordinatesTooCoarseError,
     InvalidMarginError,
     InvalidOptionError,
     InvalidPartError,
@@ -25,6 +26,7 @@ from .errors import (
     NonFiniteError,
     NoPlanError,
     OrientError,
+    OutOfRangeError,
     PlanningError,
     SelfIntersectingError,
     TooFewPointsError,
@@ -32,7 +34,7 @@ from .errors import (
     UnknownActionError,
     VerificationError,
 )
-from .part import DEFAULT_MAX_VERTICES, Part, make_part
+from .part import DEFAULT_MAX_VERTICES, MAX_COORDINATE, MIN_PART_SIZE, Part, make_part
 from .step_function import StepFunction
 from .transfer import (
     Action,
@@ -45,9 +47,12 @@ from .verify import run_plan, verify_plan
 
 __all__ = [
     "DEFAULT_MAX_VERTICES",
+    "MAX_COORDINATE",
+    "MIN_PART_SIZE",
     "Action",
     "CenterOfMassOutsideError",
     "CollinearError",
+    "CoordinatesTooCoarseError",
     "InvalidMarginError",
     "InvalidOptionError",
     "InvalidPartError",
@@ -58,6 +63,7 @@ __all__ = [
     "NoPlanError",
     "NonFiniteError",
     "OrientError",
+    "OutOfRangeError",
     "Part",
     "Plan",
     "PlanningError",

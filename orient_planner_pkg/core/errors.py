@@ -33,6 +33,20 @@ class NonFiniteError(InvalidPartError):
     code = "non_finite"
 
 
+class OutOfRangeError(InvalidPartError):
+    """A coordinate, or the part's size, is outside the range the planner's arithmetic holds
+    (products of coordinates would overflow or underflow)."""
+
+    code = "out_of_range"
+
+
+class CoordinatesTooCoarseError(InvalidPartError):
+    """The doubles the coordinates are stored in are too far apart, at their magnitude, to
+    resolve the part (subnormal coordinates, or a small part far from its origin)."""
+
+    code = "coordinates_too_coarse"
+
+
 class TooFewPointsError(InvalidPartError):
     """Fewer than three distinct points."""
 

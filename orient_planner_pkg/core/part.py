@@ -16,8 +16,10 @@ from numpy.typing import ArrayLike, NDArray
 from .errors import (
     CenterOfMassOutsideError,
     CollinearError,
+    CoordinatesTooCoarseError,
     InvalidShapeError,
     NonFiniteError,
+    OutOfRangeError,
     SelfIntersectingError,
     TooFewPointsError,
     TooManyVerticesError,
@@ -25,6 +27,19 @@ from .errors import (
 from .tolerances import ANGLE_TOL, COLLINEAR_REL_TOL, LENGTH_REL_TOL
 
 DEFAULT_MAX_VERTICES = 100_000
+
+#: The largest coordinate magnitude (any length unit) and the smallest part size the planner
+#: takes. Its arithmetic forms products of up to three coordinates (areas, centroids, support
+#: distances squared): within these bounds they stay far from overflow (1e308) and underflow,
+#: and no physical part in any unit comes near either bound.
+MAX_COORDINATE = 1e60
+MIN_PART_SIZE = 1e-60
+
+#: The doubles holding the coordinates must resolve the part to this fraction of its size: the
+#: spacing of doubles at the largest coordinate (its ULP) may be at most this times the size.
+#: Coarser than that (subnormal coordinates; a small part very far from its origin), the
+#: outline the planner reads is visibly not the one that was written.
+COORDINATE_RESOLUTION = 1e-6
 
 FloatArray = NDArray[np.float64]
 
@@ -72,6 +87,10 @@ def make_part(
             is not two numbers.
         TooManyVerticesError: more than ``max_vertices`` vertices.
         NonFiniteError: a NaN or infinite coordinate.
+        OutOfRangeError: a coordinate beyond ``MAX_COORDINATE`` in magnitude, or a part smaller
+            than ``MIN_PART_SIZE`` (in its own unit).
+        CoordinatesTooCoarseError: the coordinates' doubles cannot resolve the part to
+            ``COORDINATE_RESOLUTION`` of its size (subnormal numbers; far from the origin).
         TooFewPointsError: fewer than three distinct points.
         CollinearError: all points on one line.
         SelfIntersectingError: the outline crosses or touches itself.
@@ -87,6 +106,7 @@ def make_part(
         )
     if not np.all(np.isfinite(points)):
         raise NonFiniteError("a vertex coordinate is NaN or infinite", field="vertices")
+    peak = _checked_range(points, "vertices")
 
     # Work about the vertex mean: huge offsets would otherwise eat the mantissa.
     origin = points.mean(axis=0)
@@ -94,6 +114,7 @@ def make_part(
     size = float(np.max(np.hypot(local[:, 0], local[:, 1])))
     if size == 0.0:
         raise TooFewPointsError("all vertices are the same point", field="vertices")
+    _check_resolution(peak, size)
     local = _drop_duplicates(local, LENGTH_REL_TOL * size)
     if len(local) < 3:
         raise TooFewPointsError(
@@ -127,9 +148,46 @@ def make_part(
     )
 
 
+def _checked_range(values: FloatArray, field: str) -> float:
+    """The largest coordinate magnitude of ``values``; raises OutOfRangeError beyond
+    ``MAX_COORDINATE``."""
+    peak = float(np.max(np.abs(values)))
+    if peak > MAX_COORDINATE:
+        raise OutOfRangeError(
+            f"a coordinate of magnitude {peak:.3g} is beyond the {MAX_COORDINATE:g} the planner "
+            "takes (its products would overflow); give the part in a larger unit",
+            field=field,
+        )
+    return peak
+
+
+def _check_resolution(peak: float, size: float) -> None:
+    """Refuse a part its coordinates cannot resolve (CoordinatesTooCoarseError) or too small
+    for the planner's arithmetic (OutOfRangeError); ``peak`` is the largest coordinate
+    magnitude, ``size`` the largest distance of a vertex from the vertex mean."""
+    spacing = float(np.spacing(peak))
+    if spacing > COORDINATE_RESOLUTION * size:
+        tiny = peak < np.finfo(float).tiny
+        where = "its subnormal coordinates" if tiny else f"coordinates near {peak:.3g}"
+        raise CoordinatesTooCoarseError(
+            f"the part is {size:.3g} across, but doubles at {where} are {spacing:.3g} "
+            f"apart: they cannot resolve it to {COORDINATE_RESOLUTION:g} of its size; move "
+            "the outline near its origin or give it in a smaller unit",
+            field="vertices",
+        )
+    if size < MIN_PART_SIZE:
+        raise OutOfRangeError(
+            f"the part is {size:.3g} across, below the {MIN_PART_SIZE:g} the planner takes "
+            "(its products would underflow); give the part in a smaller unit",
+            field="vertices",
+        )
+
+
 def _as_points(vertices: ArrayLike) -> FloatArray:
     try:
         points = np.asarray(vertices, dtype=float)
+    except OverflowError as err:  # a Python int no double holds
+        raise OutOfRangeError("a vertex coordinate is beyond a double", field="vertices") from err
     except (TypeError, ValueError) as err:
         raise InvalidShapeError(
             "vertices must be a list of [x, y] number pairs", field="vertices"
@@ -144,6 +202,8 @@ def _as_points(vertices: ArrayLike) -> FloatArray:
 def _as_com(center_of_mass: ArrayLike) -> FloatArray:
     try:
         com = np.asarray(center_of_mass, dtype=float)
+    except OverflowError as err:  # a Python int no double holds
+        raise OutOfRangeError("center_of_mass is beyond a double", field="center_of_mass") from err
     except (TypeError, ValueError) as err:
         raise InvalidShapeError(
             "center_of_mass must be two numbers [x, y]", field="center_of_mass"
@@ -154,6 +214,7 @@ def _as_com(center_of_mass: ArrayLike) -> FloatArray:
         )
     if not np.all(np.isfinite(com)):
         raise NonFiniteError("center_of_mass is NaN or infinite", field="center_of_mass")
+    _checked_range(com, "center_of_mass")
     return com
 
 

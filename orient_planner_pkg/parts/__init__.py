@@ -38,6 +38,10 @@ __all__ = [
 ]
 
 
+#: the longest part file read (bytes): 100,000 vertices take about 4 MB
+MAX_PART_FILE_BYTES = 64 * 1024 * 1024
+
+
 def load_part(path: str | Path, drawing: DrawingOptions | None = None) -> Part:
     """Read a part file or a drawing; a part without a name is named after the file.
 
@@ -47,7 +51,8 @@ def load_part(path: str | Path, drawing: DrawingOptions | None = None) -> Part:
             they override the file's own options.
 
     Raises:
-        PartFileError: the file is missing, not JSON, or not a part document;
+        PartFileError: the file is missing, longer than ``MAX_PART_FILE_BYTES``, not UTF-8
+            JSON, or not a part document;
             ``DrawingError`` (a subclass) for a drawing that cannot be used.
     """
     return load_part_source(path, drawing).part
@@ -63,11 +68,14 @@ def load_part_source(path: str | Path, drawing: DrawingOptions | None = None) ->
     if is_drawing(p):
         return read_drawing(p, drawing)
     try:
-        text = p.read_text(encoding="utf-8")
+        with p.open("rb") as stream:  # bounded: a part file is never gigabytes
+            raw = stream.read(MAX_PART_FILE_BYTES + 1)
     except OSError as err:
         raise PartFileError(f"cannot read part file {str(p)!r}: {err.strerror}") from err
+    if len(raw) > MAX_PART_FILE_BYTES:
+        raise PartFileError(f"part file {str(p)!r} is larger than {MAX_PART_FILE_BYTES} bytes")
     try:
-        doc = part_file_document(text)
+        doc = part_file_document(raw)
     except InvalidJsonError as err:
         raise PartFileError(f"{str(p)!r} is not JSON: {err}") from err
     except ContractError as err:

@@ -248,7 +248,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             return EXIT_REFUSED
         return EXIT_UNAVAILABLE if err.code in UNAVAILABLE_CODES else EXIT_INVALID
     if args.json:
-        print(json.dumps(result.to_dict()))
+        print(json.dumps(result.to_dict(), allow_nan=False))
     else:
         print(format_plan(result, doc.name or "part"))
         if args.plot is not None:
