@@ -114,3 +114,108 @@ def service_event_topic(service: str | ServiceSpec) -> str:
 def node_service(node: str, service: str) -> str:
     """A node's own service, e.g. ``node_service("feeder_sim", "change_state")``."""
     return f"/{node}/{service}"
+
+
+# -- who uses what -----------------------------------------------------------------------------
+#: the controller's enclave: ``orient-cell run``, the cell client, ``orient-plan --service``
+CONTROLLER = "controller"
+#: the enclave of ``orient-replay`` (it republishes recorded topics and re-sends plan requests)
+REPLAY = "replay"
+
+
+@dataclass(frozen=True)
+class NodeAccess:
+    """What one process of the cell does on the graph, besides what rcl gives every node
+    (``/rosout``, ``/parameter_events``, its parameter services, and the lifecycle services
+    of a managed node): the topics it publishes and subscribes (``"*"`` for every topic, the
+    recorder's), the services it serves and calls. ``node`` is the node's name (for its own
+    ``/<node>/…`` services); the SROS2 permissions (``orient_msgs_json.sros2``) are made from
+    this table."""
+
+    node: str
+    publishes: tuple[TopicSpec, ...] = ()
+    subscribes: tuple[TopicSpec | str, ...] = ()
+    serves: tuple[ServiceSpec, ...] = ()
+    calls: tuple[ServiceSpec | str, ...] = ()
+    introspected: tuple[ServiceSpec, ...] = ()
+    lifecycle: bool = False
+    parameter_services: bool = True
+
+
+#: the lifecycle services every managed node serves (rclpy.lifecycle, Jazzy)
+LIFECYCLE_SERVICES = (
+    "change_state",
+    "get_state",
+    "get_available_states",
+    "get_available_transitions",
+    "get_transition_graph",
+)
+#: the parameter services every node serves (and ``get_type_description``, Jazzy)
+PARAMETER_SERVICES = (
+    "describe_parameters",
+    "get_parameter_types",
+    "get_parameters",
+    "get_type_description",
+    "list_parameters",
+    "set_parameters",
+    "set_parameters_atomically",
+)
+#: the topic a managed node publishes its transitions on
+TRANSITION_EVENT = "transition_event"
+
+#: every process of the cell, by enclave name; the controller and replay tools too
+ACCESS: dict[str, NodeAccess] = {
+    PLANNER_NODE: NodeAccess(
+        PLANNER_NODE,
+        publishes=(LAST_PLAN, PART_OUTLINE),
+        serves=(PLAN,),
+        introspected=(PLAN,),
+    ),
+    EXECUTOR_NODE: NodeAccess(
+        EXECUTOR_NODE,
+        publishes=(JAW_ANGLE_CMD, GRIPPER_COMMAND, EXECUTION_STATUS),
+        subscribes=(GRIPPER_STATE,),
+        serves=(EXECUTE, CANCEL),
+        calls=(PLAN,),
+        lifecycle=True,
+    ),
+    SIMULATOR_NODE: NodeAccess(
+        SIMULATOR_NODE,
+        publishes=(GRIPPER_STATE, JOINT_STATES, PART_POSE, CELL_MARKERS),
+        subscribes=(JAW_ANGLE_CMD, GRIPPER_COMMAND),
+        serves=(RESET,),
+        lifecycle=True,
+    ),
+    RECORDER_NODE: NodeAccess(RECORDER_NODE, subscribes=("*",)),
+    LIVE_VIEW_NODE: NodeAccess(LIVE_VIEW_NODE, subscribes=LIVE_VIEW_TOPICS),
+    CONTROLLER: NodeAccess(
+        "orient_cell_client",
+        subscribes=(EXECUTION_STATUS, PART_POSE, LAST_PLAN),
+        calls=(
+            PLAN,
+            EXECUTE,
+            CANCEL,
+            RESET,
+            *(
+                node_service(n, s)
+                for n in (EXECUTOR_NODE, SIMULATOR_NODE)
+                for s in LIFECYCLE_SERVICES
+            ),
+            *(
+                node_service(n, "get_parameters")
+                for n in (
+                    PLANNER_NODE,
+                    EXECUTOR_NODE,
+                    SIMULATOR_NODE,
+                    RECORDER_NODE,
+                    LIVE_VIEW_NODE,
+                )
+            ),
+        ),
+    ),
+    REPLAY: NodeAccess(
+        "orient_replay",
+        publishes=(*CELL_TOPICS, LAST_PLAN, PART_OUTLINE),
+        calls=(PLAN,),
+    ),
+}

@@ -1,0 +1,52 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
+  <permissions>
+    <grant name="/orient_cell/cell_live_view">
+      <subject_name>CN=/orient_cell/cell_live_view</subject_name>
+      <validity>
+        <not_before>2026-01-01T00:00:00</not_before>
+        <not_after>2036-01-01T00:00:00</not_after>
+      </validity>
+      <allow_rule>
+        <domains>
+          <id>0</id>
+        </domains>
+        <publish>
+          <topics>
+            <topic>rr/cell_live_view/describe_parametersReply</topic>
+            <topic>rr/cell_live_view/get_parameter_typesReply</topic>
+            <topic>rr/cell_live_view/get_parametersReply</topic>
+            <topic>rr/cell_live_view/get_type_descriptionReply</topic>
+            <topic>rr/cell_live_view/list_parametersReply</topic>
+            <topic>rr/cell_live_view/set_parametersReply</topic>
+            <topic>rr/cell_live_view/set_parameters_atomicallyReply</topic>
+            <topic>rt/parameter_events</topic>
+            <topic>rt/ros_discovery_info</topic>
+            <topic>rt/rosout</topic>
+          </topics>
+        </publish>
+        <subscribe>
+          <topics>
+            <topic>rq/cell_live_view/describe_parametersRequest</topic>
+            <topic>rq/cell_live_view/get_parameter_typesRequest</topic>
+            <topic>rq/cell_live_view/get_parametersRequest</topic>
+            <topic>rq/cell_live_view/get_type_descriptionRequest</topic>
+            <topic>rq/cell_live_view/list_parametersRequest</topic>
+            <topic>rq/cell_live_view/set_parametersRequest</topic>
+            <topic>rq/cell_live_view/set_parameters_atomicallyRequest</topic>
+            <topic>rt/cell/markers</topic>
+            <topic>rt/gripper/jaw_angle_cmd</topic>
+            <topic>rt/gripper/joint_states</topic>
+            <topic>rt/gripper/state</topic>
+            <topic>rt/gripper_executor/status</topic>
+            <topic>rt/orient_planner/last_plan</topic>
+            <topic>rt/part/pose</topic>
+            <topic>rt/ros_discovery_info</topic>
+            <topic>rt/rosout</topic>
+          </topics>
+        </subscribe>
+      </allow_rule>
+      <default>DENY</default>
+    </grant>
+  </permissions>
+</dds>

@@ -1,0 +1,45 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
+  <permissions>
+    <grant name="/orient_cell/cell_recorder">
+      <subject_name>CN=/orient_cell/cell_recorder</subject_name>
+      <validity>
+        <not_before>2026-01-01T00:00:00</not_before>
+        <not_after>2036-01-01T00:00:00</not_after>
+      </validity>
+      <allow_rule>
+        <domains>
+          <id>0</id>
+        </domains>
+        <publish>
+          <topics>
+            <topic>rr/cell_recorder/describe_parametersReply</topic>
+            <topic>rr/cell_recorder/get_parameter_typesReply</topic>
+            <topic>rr/cell_recorder/get_parametersReply</topic>
+            <topic>rr/cell_recorder/get_type_descriptionReply</topic>
+            <topic>rr/cell_recorder/list_parametersReply</topic>
+            <topic>rr/cell_recorder/set_parametersReply</topic>
+            <topic>rr/cell_recorder/set_parameters_atomicallyReply</topic>
+            <topic>rt/parameter_events</topic>
+            <topic>rt/ros_discovery_info</topic>
+            <topic>rt/rosout</topic>
+          </topics>
+        </publish>
+        <subscribe>
+          <topics>
+            <topic>rq/cell_recorder/describe_parametersRequest</topic>
+            <topic>rq/cell_recorder/get_parameter_typesRequest</topic>
+            <topic>rq/cell_recorder/get_parametersRequest</topic>
+            <topic>rq/cell_recorder/get_type_descriptionRequest</topic>
+            <topic>rq/cell_recorder/list_parametersRequest</topic>
+            <topic>rq/cell_recorder/set_parametersRequest</topic>
+            <topic>rq/cell_recorder/set_parameters_atomicallyRequest</topic>
+            <topic>rt/*</topic>
+            <topic>rt/ros_discovery_info</topic>
+          </topics>
+        </subscribe>
+      </allow_rule>
+      <default>DENY</default>
+    </grant>
+  </permissions>
+</dds>

@@ -1,0 +1,49 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
+  <permissions>
+    <grant name="/orient_cell/orient_planner">
+      <subject_name>CN=/orient_cell/orient_planner</subject_name>
+      <validity>
+        <not_before>2026-01-01T00:00:00</not_before>
+        <not_after>2036-01-01T00:00:00</not_after>
+      </validity>
+      <allow_rule>
+        <domains>
+          <id>0</id>
+        </domains>
+        <publish>
+          <topics>
+            <topic>rr/orient_planner/describe_parametersReply</topic>
+            <topic>rr/orient_planner/get_parameter_typesReply</topic>
+            <topic>rr/orient_planner/get_parametersReply</topic>
+            <topic>rr/orient_planner/get_type_descriptionReply</topic>
+            <topic>rr/orient_planner/list_parametersReply</topic>
+            <topic>rr/orient_planner/planReply</topic>
+            <topic>rr/orient_planner/set_parametersReply</topic>
+            <topic>rr/orient_planner/set_parameters_atomicallyReply</topic>
+            <topic>rt/orient_planner/last_plan</topic>
+            <topic>rt/orient_planner/part_outline</topic>
+            <topic>rt/orient_planner/plan/_service_event</topic>
+            <topic>rt/parameter_events</topic>
+            <topic>rt/ros_discovery_info</topic>
+            <topic>rt/rosout</topic>
+          </topics>
+        </publish>
+        <subscribe>
+          <topics>
+            <topic>rq/orient_planner/describe_parametersRequest</topic>
+            <topic>rq/orient_planner/get_parameter_typesRequest</topic>
+            <topic>rq/orient_planner/get_parametersRequest</topic>
+            <topic>rq/orient_planner/get_type_descriptionRequest</topic>
+            <topic>rq/orient_planner/list_parametersRequest</topic>
+            <topic>rq/orient_planner/planRequest</topic>
+            <topic>rq/orient_planner/set_parametersRequest</topic>
+            <topic>rq/orient_planner/set_parameters_atomicallyRequest</topic>
+            <topic>rt/ros_discovery_info</topic>
+          </topics>
+        </subscribe>
+      </allow_rule>
+      <default>DENY</default>
+    </grant>
+  </permissions>
+</dds>

@@ -1,0 +1,55 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
+  <permissions>
+    <grant name="/orient_cell/replay">
+      <subject_name>CN=/orient_cell/replay</subject_name>
+      <validity>
+        <not_before>2026-01-01T00:00:00</not_before>
+        <not_after>2036-01-01T00:00:00</not_after>
+      </validity>
+      <allow_rule>
+        <domains>
+          <id>0</id>
+        </domains>
+        <publish>
+          <topics>
+            <topic>rq/orient_planner/planRequest</topic>
+            <topic>rr/orient_replay/describe_parametersReply</topic>
+            <topic>rr/orient_replay/get_parameter_typesReply</topic>
+            <topic>rr/orient_replay/get_parametersReply</topic>
+            <topic>rr/orient_replay/get_type_descriptionReply</topic>
+            <topic>rr/orient_replay/list_parametersReply</topic>
+            <topic>rr/orient_replay/set_parametersReply</topic>
+            <topic>rr/orient_replay/set_parameters_atomicallyReply</topic>
+            <topic>rt/cell/markers</topic>
+            <topic>rt/gripper/command</topic>
+            <topic>rt/gripper/jaw_angle_cmd</topic>
+            <topic>rt/gripper/joint_states</topic>
+            <topic>rt/gripper/state</topic>
+            <topic>rt/gripper_executor/status</topic>
+            <topic>rt/orient_planner/last_plan</topic>
+            <topic>rt/orient_planner/part_outline</topic>
+            <topic>rt/parameter_events</topic>
+            <topic>rt/part/pose</topic>
+            <topic>rt/ros_discovery_info</topic>
+            <topic>rt/rosout</topic>
+          </topics>
+        </publish>
+        <subscribe>
+          <topics>
+            <topic>rq/orient_replay/describe_parametersRequest</topic>
+            <topic>rq/orient_replay/get_parameter_typesRequest</topic>
+            <topic>rq/orient_replay/get_parametersRequest</topic>
+            <topic>rq/orient_replay/get_type_descriptionRequest</topic>
+            <topic>rq/orient_replay/list_parametersRequest</topic>
+            <topic>rq/orient_replay/set_parametersRequest</topic>
+            <topic>rq/orient_replay/set_parameters_atomicallyRequest</topic>
+            <topic>rr/orient_planner/planReply</topic>
+            <topic>rt/ros_discovery_info</topic>
+          </topics>
+        </subscribe>
+      </allow_rule>
+      <default>DENY</default>
+    </grant>
+  </permissions>
+</dds>
