@@ -19,13 +19,16 @@ from orient_planner_pkg.recording.msg_definitions import MessageDefinition, Sche
 def repair_bag(source: Path, target: Path) -> WriteSummary:
     """Copy what is readable in ``source`` into a finalised bag at ``target``.
 
+    Everything before the first damaged record is kept (a torn tail, or a record that fails its
+    CRC or cannot be parsed).
+
     Raises:
         BagReadError: ``source`` is not an MCAP file.
         BagWriteError: ``target`` is ``source`` or cannot be written.
     """
     if Path(source).resolve() == Path(target).resolve():
         raise BagWriteError("repair needs a different target file")
-    bag = read_bag(source)
+    bag = read_bag(source, salvage=True)
     writer = McapBagWriter(Path(target))
     for ch in sorted(bag.channels.values(), key=lambda c: c.id):
         schema = bag.schemas.get(ch.schema_id)

@@ -160,6 +160,8 @@ class McapBagWriter:
             self._stream,
             chunk_size=self._options.chunk_size,
             compression=_COMPRESSION[self._options.compression],
+            # the data section's CRC too: a reader then detects a flipped bit anywhere
+            enable_data_crcs=True,
         )
         self._writer.start(profile="ros2", library=LIBRARY)
         self._files.append(_FileStats(path))

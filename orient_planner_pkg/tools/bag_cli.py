@@ -5,7 +5,8 @@ services), then one timeline per trial (plan requested, gripper commands and ack
 faults, final pose against prediction). ``--plot`` also draws jaw angle, jaw gap and part yaw
 against time. ``--json`` prints the same as one JSON document instead. ``--repair OUT`` first
 rewrites a bag whose recorder was killed (no summary) into a complete one at OUT and reports on
-that. Exit codes: 0 ok, 2 the bag cannot be read.
+that. Exit codes: 0 ok, 2 the bag cannot be read: it is damaged, or truncated (a recorder
+killed mid-write: ``--repair`` keeps what it holds), with one line on stderr.
 """
 
 from __future__ import annotations
@@ -18,8 +19,8 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from orient_planner_pkg.recording.bag_plot import plot_bag, plot_data
-from orient_planner_pkg.recording.bag_reader import Decoders, read_bag
+from orient_msgs_json.errors import quoted
+from orient_planner_pkg.recording.bag_reader import Decoders, read_bag, truncated_message
 from orient_planner_pkg.recording.bag_repair import repair_bag
 from orient_planner_pkg.recording.bag_timeline import (
     bag_info,
@@ -27,7 +28,7 @@ from orient_planner_pkg.recording.bag_timeline import (
     format_info,
     format_timeline,
 )
-from orient_planner_pkg.recording.errors import RecordingError
+from orient_planner_pkg.recording.errors import BagReadError, RecordingError
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -53,14 +54,18 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(f"repaired {path} -> {args.repair}: {repaired.message_count} messages\n")
             path = args.repair
         bag = read_bag(path)
+        if bag.truncated and args.repair is None:
+            raise BagReadError(truncated_message(bag))
         decoders = Decoders(bag)
         info = bag_info(bag)
         trials = [] if args.no_timeline else build_timeline(bag, decoders)
         plot_path = None
         if args.plot is not None:
+            from orient_planner_pkg.recording.bag_plot import plot_bag, plot_data  # matplotlib
+
             plot_path = plot_bag(plot_data(bag, trials, decoders), args.plot, path.name)
     except RecordingError as err:
-        print(f"orient-bag: {err}", file=sys.stderr)
+        print(f"orient-bag: {quoted(err, 400)}", file=sys.stderr)
         return 2
     if args.json:
         doc = {
@@ -75,7 +80,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             ],
             "plot": None if plot_path is None else str(plot_path),
         }
-        print(json.dumps(doc, indent=2))
+        print(json.dumps(doc, indent=2, allow_nan=False))
         return 0
     print(format_info(info))
     if trials:

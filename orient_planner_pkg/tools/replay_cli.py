@@ -27,8 +27,9 @@ from pathlib import Path
 from typing import Any
 
 from orient_msgs_json import graph
-from orient_planner_pkg.recording.bag_reader import Bag, Decoders, read_bag
-from orient_planner_pkg.recording.errors import RecordingError
+from orient_msgs_json.errors import quoted
+from orient_planner_pkg.recording.bag_reader import Bag, Decoders, read_bag, truncated_message
+from orient_planner_pkg.recording.errors import BagReadError, RecordingError
 from orient_planner_pkg.recording.plan_compare import compare_responses
 from orient_planner_pkg.recording.replay_plan import busiest_window, schedule
 from orient_planner_pkg.recording.service_calls import carrier_calls, is_readiness_probe
@@ -103,6 +104,41 @@ def _wait_for_subscribers(ros: _Ros, publishers: dict[str, Any], wait_s: float) 
         if elapsed >= min(0.3, wait_s) and matched and sum(counts.values()) > 0:
             return
         time.sleep(0.05)
+
+
+def check_replayable(bag: Bag, plan: Sequence[Any]) -> None:
+    """Refuse (BagReadError) a bag whose messages the live graph would misread: a replayed
+    topic whose schema in the bag is not the installed definition of its type, or a message
+    that does not decode with its schema. Raw CDR goes out as it is, so this is the only check
+    it gets."""
+    from orient_planner_pkg.recording.msg_definitions import LocalDefinitionSource
+
+    source, decoders, checked = LocalDefinitionSource(), Decoders(bag), set()
+    topics = bag.topics
+    for item in plan:
+        info = topics[item.message.topic]
+        if info.type_name not in checked:
+            checked.add(info.type_name)
+            installed = source.full_text(info.type_name)
+            if installed.encoding == "unknown":
+                raise BagReadError(
+                    f"{item.message.topic} has the type {quoted(info.type_name, 80)}, which is "
+                    "not installed here"
+                )
+            recorded = next(s for s in bag.schemas.values() if s.name == info.type_name)
+            ours = _definition(installed.text)
+            if _definition(recorded.data.decode("utf-8", "replace")) != ours:
+                raise BagReadError(
+                    f"the bag's schema of {quoted(info.type_name, 80)} (on {item.message.topic}) "
+                    "is not the installed definition: the live graph would misread its messages"
+                )
+        decoders.decode(item.message)
+
+
+def _definition(text: str) -> list[str]:
+    """A message definition without comments, blank lines and spacing."""
+    lines = (" ".join(line.split("#", 1)[0].split()) for line in text.splitlines())
+    return [line for line in lines if line]
 
 
 def replay(bag: Bag, args: argparse.Namespace) -> int:
@@ -224,11 +260,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         bag = read_bag(args.bag)
+        if bag.truncated:
+            raise BagReadError(truncated_message(bag))
         if args.requests:
             return check_requests(bag, args)
+        check_replayable(bag, schedule(bag, args.rate, args.topics, args.start, args.end))
         return replay(bag, args)
     except RecordingError as err:
-        print(f"orient-replay: {err}", file=sys.stderr)
+        print(f"orient-replay: {quoted(err, 400)}", file=sys.stderr)
         return 2
 
 
