@@ -316,6 +316,13 @@ def _import_pybullet_quietly() -> None:
 def validate(job: ValidationJob, args: argparse.Namespace, label: str) -> Report:
     """Run one job with the command line's backend and workers, with a progress bar."""
     if job.mode == "physics":
+        if args.physics_profile == "fast" and job.action is Action.PUSH_GRASP:
+            print(
+                "warning: the fast physics profile is checked for squeezes only; on push-grasps "
+                "it lets parts leave the jaws that the cell's settings land (README, "
+                "Validation numbers)",
+                file=sys.stderr,
+            )
         _import_pybullet_quietly()
         from orient_sim_pkg.plan_trials import preflight
 
