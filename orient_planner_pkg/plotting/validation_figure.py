@@ -19,6 +19,8 @@ from ..validation.report import Report
 
 #: At most this many samples are drawn as points (evenly by index); the histogram has all.
 MAX_POINTS = 20_000
+#: Above this many completed runs the histogram's counts are drawn on a log scale.
+LOG_COUNTS = 500
 
 COLOURS = {
     "ok": "tab:green",
@@ -91,10 +93,11 @@ def draw_validation(report: Report, path: Path | str) -> Path:
             color=["tab:green", "tab:red"],
             label=["hit", "off prediction"],
             stacked=True,
-            log=True,
+            log=len(err) > LOG_COUNTS,
         )
-        bottom.yaxis.set_major_formatter(ScalarFormatter())
-        bottom.yaxis.set_minor_formatter(NullFormatter())
+        if len(err) > LOG_COUNTS:  # thousands of hits beside a few misses: a log scale
+            bottom.yaxis.set_major_formatter(ScalarFormatter())
+            bottom.yaxis.set_minor_formatter(NullFormatter())
         bottom.axvline(tol, color="tab:red", lw=1, ls="--", label=f"hit limit {tol:g}°")
         bottom.legend(fontsize=8)
     bottom.set_xlabel("distance of the final yaw from the predicted set (deg)")
