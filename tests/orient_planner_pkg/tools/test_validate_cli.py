@@ -197,3 +197,14 @@ def test_a_part_too_large_for_the_jaws_is_refused_before_any_trial(tmp_path: Pat
     done = run(str(big), "--samples", "10")
     assert done.returncode == 2
     assert done.stderr.startswith("error: the part reaches 0.239 m from the wrist")
+
+
+def test_the_ray_backend_starts_ray_here_and_gives_the_local_digest() -> None:
+    pytest.importorskip("ray", reason="Ray is not installed (it is in the test extras)")
+    common = ("fourgon", "--mode", "math", "--samples", "3000", "--tolerance", "0.3", "--json")
+    on_ray = run(*common, "--backend", "ray", "--workers", "2", timeout=240)
+    assert on_ray.returncode == 0, on_ray.stderr
+    assert on_ray.stderr == ""
+    local = run(*common)
+    assert json.loads(on_ray.stdout)["digest"] == json.loads(local.stdout)["digest"]
+    assert json.loads(on_ray.stdout)["backend"] == "ray"
