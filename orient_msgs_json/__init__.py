@@ -45,7 +45,15 @@ from .errors import (
 from .execution import ExecuteRequest, ExecuteResult, ExecutionStatus
 from .gripper import GripperCommand, GripperState
 from .part import METRES_PER_UNIT, Part, Point, Units
-from .plan import Plan, Robustness, SIntervalReport, Step, Tolerance
+from .plan import (
+    Feasibility,
+    FeasibilityReason,
+    Plan,
+    Robustness,
+    SIntervalReport,
+    Step,
+    Tolerance,
+)
 from .planning import ErrorResponse, PlanRequest, PlanResponse
 from .schema import SCHEMA_NAMES, SCHEMA_VERSION, load_schema, parse_json, schema_text
 from .sim import SimResetRequest, SimResetResult
@@ -86,6 +94,8 @@ __all__ = [
     "ExecutionPhase",
     "ExecutionStatus",
     "FailureReason",
+    "Feasibility",
+    "FeasibilityReason",
     "GripperCommand",
     "GripperOp",
     "GripperPhase",

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, Literal, cast
@@ -19,18 +20,49 @@ def _point(p: Sequence[float]) -> Point:
     return (float(p[0]), float(p[1]))
 
 
+def _optional_float(value: Any) -> float | None:
+    return None if value is None else float(value)
+
+
 @dataclass(frozen=True)
 class Part:
     """A part: outline ``vertices`` and optional ``center_of_mass`` in ``units``, part frame.
 
+    Physical properties, all optional: ``thickness`` (the prism's height, in ``units`` like the
+    vertices), and either ``mass`` (kg) or ``density`` (kg/m³), never both; SI whatever
+    ``units`` says. The simulator builds the prism from them (its own defaults for what is
+    missing); the planner plans without them and reports feasibility from ``thickness``.
+
     Not a top-level document (no ``schema_version``); embedded in PlanRequest, ExecuteRequest and
     SimResetRequest, and the format of part files. Geometry is checked by the planner, not here.
+
+    Raises (construction in Python): InvalidDocumentError for a thickness, mass or density that
+    is not a positive finite number, or for both mass and density.
     """
 
     vertices: tuple[Point, ...]
     units: Units = "mm"
     center_of_mass: Point | None = None
     name: str | None = None
+    thickness: float | None = None
+    mass: float | None = None
+    density: float | None = None
+
+    def __post_init__(self) -> None:
+        # the schema says the same; this keeps parts built in Python (population, tests) honest
+        for key in ("thickness", "mass", "density"):
+            value = getattr(self, key)
+            if value is not None and not (
+                isinstance(value, int | float)
+                and not isinstance(value, bool)
+                and math.isfinite(value)
+                and value > 0
+            ):
+                raise InvalidDocumentError(
+                    f"must be a positive finite number, got {value!r}", pointer=f"/{key}"
+                )
+        if self.mass is not None and self.density is not None:
+            raise InvalidDocumentError("give mass or density, not both", pointer="/density")
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> Part:
@@ -60,6 +92,9 @@ class Part:
             units=cast(Units, data.get("units", "mm")),
             center_of_mass=None if com is None else _point(com),
             name=data.get("name"),
+            thickness=_optional_float(data.get("thickness")),
+            mass=_optional_float(data.get("mass")),
+            density=_optional_float(data.get("density")),
         )
 
     def to_dict(self) -> dict[str, Any]:
@@ -69,6 +104,10 @@ class Part:
             out["center_of_mass"] = list(self.center_of_mass)
         if self.name is not None:
             out["name"] = self.name
+        for key in ("thickness", "mass", "density"):
+            value = getattr(self, key)
+            if value is not None:
+                out[key] = value
         return out
 
     @property
@@ -88,6 +127,10 @@ class Part:
         k = self.metres_per_unit
         return (self.center_of_mass[0] * k, self.center_of_mass[1] * k)
 
+    def thickness_m(self) -> float | None:
+        """The given thickness in metres, or None if not given."""
+        return None if self.thickness is None else self.thickness * self.metres_per_unit
+
 
 @dataclass(frozen=True)
 class DrawingReference:
@@ -97,6 +140,8 @@ class DrawingReference:
     "select": …, "tolerance_mm": …}}``, with the part's optional ``name``, ``units`` (the unit
     of a unitless DXF) and ``center_of_mass`` (in ``units``; it wins over the drawing's).
     ``path`` is as written (relative to the part file); ``tolerance_mm`` None: the reader's.
+    ``thickness`` (in ``units``, default mm), ``mass`` (kg) and ``density`` (kg/m³) are the
+    part's, as in :class:`Part`.
     """
 
     path: str
@@ -106,6 +151,9 @@ class DrawingReference:
     units: Units | None = None
     center_of_mass: Point | None = None
     name: str | None = None
+    thickness: float | None = None
+    mass: float | None = None
+    density: float | None = None
 
     @classmethod
     def _from_valid(cls, data: Mapping[str, Any]) -> DrawingReference:
@@ -121,6 +169,9 @@ class DrawingReference:
             units=cast("Units | None", data.get("units")),
             center_of_mass=None if com is None else _point(com),
             name=data.get("name"),
+            thickness=_optional_float(data.get("thickness")),
+            mass=_optional_float(data.get("mass")),
+            density=_optional_float(data.get("density")),
         )
 
 

@@ -235,3 +235,54 @@ def _robustness_from(doc: Any) -> Robustness | None:
         return None
     com = doc.get("center_of_mass")
     return Robustness(float(doc["vertex"]), None if com is None else float(com))
+
+
+@dataclass(frozen=True)
+class FeasibilityReason:
+    """Why a part cannot be handled the way the planner's model assumes: a stable ``code``
+    (e.g. ``taller_than_narrowest_width``) and a sentence for people with the numbers."""
+
+    code: str
+    message: str
+
+    def to_dict(self) -> dict[str, str]:
+        return {"code": self.code, "message": self.message}
+
+
+@dataclass(frozen=True)
+class Feasibility:
+    """Whether the part can be handled the way the model assumes (a flat prism that slides and
+    turns on the table, never tips), checked before execution from its physical properties.
+
+    Attributes:
+        feasible: no reason against it was found (True when nothing could be checked).
+        reasons: every physical reason found, empty when feasible.
+        thickness: the thickness checked (part length unit), None when the part gives none.
+        narrowest_width: the hull's smallest width over all directions (part length unit).
+    """
+
+    feasible: bool
+    reasons: tuple[FeasibilityReason, ...]
+    thickness: float | None
+    narrowest_width: float
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "feasible": self.feasible,
+            "reasons": [r.to_dict() for r in self.reasons],
+            "thickness": self.thickness,
+            "narrowest_width": self.narrowest_width,
+        }
+
+    @classmethod
+    def from_dict(cls, doc: Any) -> Feasibility:
+        """From :meth:`to_dict` output (a validated document)."""
+        thickness = doc.get("thickness")
+        return cls(
+            feasible=bool(doc["feasible"]),
+            reasons=tuple(
+                FeasibilityReason(str(r["code"]), str(r["message"])) for r in doc["reasons"]
+            ),
+            thickness=None if thickness is None else float(thickness),
+            narrowest_width=float(doc["narrowest_width"]),
+        )

@@ -11,7 +11,7 @@ from ._document import Document
 from .enums import Action
 from .errors import ContractError, OrientCellError, RemoteError
 from .part import Part, Units
-from .plan import Plan, Robustness, Tolerance
+from .plan import Feasibility, Plan, Robustness, Tolerance
 
 
 @dataclass(frozen=True)
@@ -59,8 +59,10 @@ class PlanRequest(Document):
 @dataclass(frozen=True)
 class PlanResponse(Document):
     """A plan (the core's :class:`~orient_msgs_json.plan.Plan`, its fields at the top level of
-    the document) plus ``request_id`` and ``units``, the length unit of ``hull`` and
-    ``center_of_mass`` (the part's own; None in documents from before it was stated).
+    the document) plus ``request_id``, ``units``, the length unit of ``hull`` and
+    ``center_of_mass`` (the part's own; None in documents from before it was stated), and
+    ``feasibility``, whether the part can be handled the way the model assumes (None in
+    documents from before it was reported).
 
     Angles are rad, world frame; see :mod:`orient_msgs_json.plan`.
     """
@@ -70,19 +72,24 @@ class PlanResponse(Document):
     plan: Plan
     request_id: str | None = None
     units: Units | None = None
+    feasibility: Feasibility | None = None
 
     @classmethod
     def _from_valid(cls, data: dict[str, Any]) -> PlanResponse:
+        feasibility = data.get("feasibility")
         return cls(
             plan=Plan.from_dict(data),
             request_id=data.get("request_id"),
             units=cast("Units | None", data.get("units")),
+            feasibility=None if feasibility is None else Feasibility.from_dict(feasibility),
         )
 
     def _body(self) -> dict[str, Any]:
         out = {**self.plan.to_dict(), "request_id": self.request_id}
         if self.units is not None:
             out["units"] = self.units
+        if self.feasibility is not None:
+            out["feasibility"] = self.feasibility.to_dict()
         return out
 
     @property

@@ -138,6 +138,14 @@ def _describe(error: jsonschema.exceptions.ValidationError) -> tuple[str, str]:
             return f"{base}/{_escape(extra[0])}", "is not a known field"
     if error.validator == "not" and value == {}:
         return base, "is not allowed here"
+    if (
+        error.validator == "not"
+        and isinstance(value, Mapping)
+        and set(value) == {"required"}
+        and len(value["required"]) == 2
+    ):
+        first, second = (str(k) for k in value["required"])
+        return f"{base}/{_escape(second)}", f"give {first} or {second}, not both"
     alternatives: Any = schema.get("oneOf")
     if (
         error.validator == "oneOf"

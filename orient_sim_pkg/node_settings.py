@@ -45,6 +45,9 @@ RESET_POINTERS = {
     "vertices": "/part/vertices",
     "center_of_mass": "/part/center_of_mass",
     "part": "/part",
+    "thickness": "/part/thickness",
+    "mass": "/part/mass",
+    "density": "/part/density",
     "yaw": "/yaw",
     "position": "/position",
 }

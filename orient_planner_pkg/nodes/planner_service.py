@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 from orient_msgs_json import ACTIONS, Action, ErrorResponse, PlanRequest, PlanResponse
 from orient_planner_pkg.core import plan
+from orient_planner_pkg.core.feasibility import assess_feasibility
 from orient_planner_pkg.core.part import DEFAULT_MAX_VERTICES
 from orient_planner_pkg.runtime import Outcome, Setting
 
@@ -64,7 +65,8 @@ class PlannerSettings:
 
 def answer(request: PlanRequest, settings: PlannerSettings) -> PlanResponse:
     """Plan ``request`` (its action, else ``default_action``; its tolerance class and smallest
-    margin, if any); raises the core's OrientError."""
+    margin, if any), with the part's feasibility from its thickness; raises the core's
+    OrientError."""
     tolerance = request.tolerance
     result = plan(
         request.part.vertices,
@@ -76,7 +78,9 @@ def answer(request: PlanRequest, settings: PlannerSettings) -> PlanResponse:
         vertex_tolerance=0.0 if tolerance is None else tolerance.vertex,
         com_tolerance=0.0 if tolerance is None else tolerance.center_of_mass,
     )
-    return PlanResponse(result, request.request_id, request.part.units)
+    part = request.part
+    feasibility = assess_feasibility(result.hull, part.thickness, part.units)
+    return PlanResponse(result, request.request_id, part.units, feasibility)
 
 
 def log_line(outcome: Outcome[PlanRequest], default_action: str) -> str:

@@ -2,8 +2,9 @@
 
 A part file holds one part document, the contract ``orient_msgs_json.Part``:
 ``{"name": str?, "vertices": [[x, y], ...], "units": "mm"|"cm"|"m"|"in"?,
-"center_of_mass": [x, y]?}``, lengths in ``units`` (default millimetres), vertices of a simple
-polygon in either orientation. Instead of ``vertices`` a part file may name a drawing,
+"center_of_mass": [x, y]?, "thickness": t?, "mass": kg? | "density": kg/m³?}``, lengths
+(thickness too) in ``units`` (default millimetres), vertices of a simple polygon in either
+orientation. Instead of ``vertices`` a part file may name a drawing,
 ``"file": "bracket.dxf"`` or ``"file": {"path": …, "layer": …, "select": …,
 "tolerance_mm": …}`` (relative to the part file), and a DXF or SVG drawing can be loaded
 directly: see :mod:`orient_planner_pkg.parts.drawings`.
@@ -15,7 +16,7 @@ import dataclasses
 from importlib import resources
 from pathlib import Path
 
-from orient_msgs_json import ContractError, InvalidJsonError, Part
+from orient_msgs_json import METRES_PER_UNIT, ContractError, InvalidJsonError, Part
 from orient_msgs_json.part import DrawingReference, part_file_document
 
 from .drawings import DrawingOptions, DrawingPart, is_drawing, plain_part_source, read_drawing
@@ -94,10 +95,15 @@ def _part_from_drawing_reference(
     if not target.is_absolute():
         target = p.parent / target
     source = read_drawing(target, opts, name=ref.name if ref.name is not None else p.stem)
-    if ref.center_of_mass is None:
-        return source
-    part = dataclasses.replace(source.part, center_of_mass=ref.center_of_mass)
-    return dataclasses.replace(source, part=part)
+    part = source.part
+    if ref.center_of_mass is not None:
+        part = dataclasses.replace(part, center_of_mass=ref.center_of_mass)
+    if ref.thickness is not None:  # in the part file's units (default mm), not the drawing's
+        metres = ref.thickness * METRES_PER_UNIT[ref.units or "mm"]
+        part = dataclasses.replace(part, thickness=metres / part.metres_per_unit)
+    if ref.mass is not None or ref.density is not None:
+        part = dataclasses.replace(part, mass=ref.mass, density=ref.density)
+    return source if part is source.part else dataclasses.replace(source, part=part)
 
 
 def builtin_part_names() -> list[str]:

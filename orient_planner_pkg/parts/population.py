@@ -92,8 +92,9 @@ class PopulationPart:
         return self.thickness > self.narrowest_width
 
     def to_part(self) -> Part:
-        """The part as a contract document (mm)."""
-        return Part(vertices=self.vertices, units="mm", name=self.name)
+        """The part as a contract document (mm), with its thickness (the simulator's default
+        density)."""
+        return Part(vertices=self.vertices, units="mm", name=self.name, thickness=self.thickness)
 
 
 def population(

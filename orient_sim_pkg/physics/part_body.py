@@ -3,7 +3,9 @@
 The part frame is the frame its document's vertices are given in (any origin). The prism is the
 convex hull extruded from z = 0 to z = thickness (contact geometry is decided by the hull); its
 mass, centre of mass and inertia come from the part's own polygon (uniform density unless a
-centre of mass is given, in which case the inertia is taken about that point).
+centre of mass is given, in which case the inertia is taken about that point). Thickness and
+mass (or density) are the part document's own where it gives them, else the simulator's
+settings.
 """
 
 from __future__ import annotations
@@ -19,8 +21,16 @@ from orient_planner_pkg.core.errors import OrientError
 from orient_planner_pkg.core.part import make_part
 
 from ..errors import PartError
+from .settings import PARAMETERS
+
+_SPECS = {s.name: s for s in PARAMETERS}
 
 FloatArray = NDArray[np.float64]
+
+#: Thicknesses (m) and densities (kg/m³) a part document may ask for: the ranges of the
+#: simulator's own ``part_thickness`` and ``part_density`` settings.
+THICKNESS_RANGE_M = (_SPECS["part_thickness"].low, _SPECS["part_thickness"].high)
+DENSITY_RANGE = (_SPECS["part_density"].low, _SPECS["part_density"].high)
 
 
 @dataclass(frozen=True, eq=False)
@@ -66,12 +76,24 @@ class PartBody:
 def part_body(part: Part, *, thickness: float, density: float) -> PartBody:
     """Build the prism of ``part`` (lengths in the part's units) in metres.
 
+    The part's own ``thickness`` (its units), ``mass`` (kg) or ``density`` (kg/m³) win;
+    ``thickness`` (m) and ``density`` (kg/m³) here are the defaults for what it leaves out. A
+    given mass sets the uniform density mass / (area × thickness).
+
     Raises:
         PartError: the outline or centre of mass is not a valid part (``code`` is the planning
-            core's, e.g. ``self_intersecting``), or thickness/density are not positive.
+            core's, e.g. ``self_intersecting``); or the thickness, or the density (given, or
+            derived from the mass), is outside what the simulator handles (``field``
+            ``thickness``/``mass``/``density``, the part document's).
     """
     if not (thickness > 0 and density > 0 and math.isfinite(thickness * density)):
         raise PartError("thickness and density must be positive and finite", field="part")
+    own_thickness = part.thickness_m()
+    if own_thickness is not None:
+        thickness = own_thickness
+        _check_range(
+            "thickness", thickness, THICKNESS_RANGE_M, "m", f"{part.thickness:g} {part.units}"
+        )
     try:
         geometry = make_part(part.vertices_m(), part.center_of_mass_m())
     except OrientError as err:
@@ -82,6 +104,18 @@ def part_body(part: Part, *, thickness: float, density: float) -> PartBody:
     hull = np.asarray(geometry.hull, dtype=float)
     com = np.asarray(geometry.center_of_mass, dtype=float)
     area, jxx, jyy, jxy = _second_moments(outline - com)
+    if part.density is not None:
+        density = part.density
+        _check_range("density", density, DENSITY_RANGE, "kg/m³", f"{density:g} kg/m³")
+    elif part.mass is not None:
+        density = part.mass / (area * thickness)
+        _check_range(
+            "mass",
+            density,
+            DENSITY_RANGE,
+            "kg/m³",
+            f"{part.mass:g} kg, i.e. a density of {density:.4g} kg/m³",
+        )
     mass = density * area * thickness
     k = density * thickness
     # Inertia tensor about the centre of mass: in-plane block from the polygon, plus the
@@ -107,6 +141,19 @@ def part_body(part: Part, *, thickness: float, density: float) -> PartBody:
         radius=radius,
         diameter=diameter,
     )
+
+
+def _check_range(
+    name: str, value: float, limits: tuple[float, float], unit: str, given: str
+) -> None:
+    lo, hi = limits
+    if not (math.isfinite(value) and lo <= value <= hi):
+        raise PartError(
+            f"the part's {name} ({given}) is outside what the simulator handles: "
+            f"{lo:g}–{hi:g} {unit}",
+            field=name,
+            code="invalid_part",
+        )
 
 
 def _second_moments(points: FloatArray) -> tuple[float, float, float, float]:

@@ -34,7 +34,7 @@ def test_core_plan_dict_validates_as_plan_response_and_rebuilds_the_plan(
 
 def test_schema_lists_every_field_of_plan_to_dict_and_no_other() -> None:
     fields = set(plan(PARTS["rectangle"], "squeeze").to_dict())
-    response_only = {"schema_version", "request_id", "units"}
+    response_only = {"schema_version", "request_id", "units", "feasibility"}
     props = set(load_schema("plan_response")["properties"]) - response_only
     assert props == fields
 

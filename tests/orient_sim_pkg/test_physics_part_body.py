@@ -58,3 +58,38 @@ def test_a_self_intersecting_outline_is_a_part_error_with_the_cores_code() -> No
     with pytest.raises(PartError) as err:
         part_body(bow, thickness=0.01, density=1200.0)
     assert err.value.code == "self_intersecting" and err.value.field == "vertices"
+
+
+def test_the_parts_own_thickness_in_its_units_wins_over_the_default() -> None:
+    part = Part(vertices=RECTANGLE.vertices, units="mm", thickness=4.0)
+    body = part_body(part, thickness=0.01, density=1200.0)
+    assert body.thickness == pytest.approx(0.004)
+    assert body.mass == pytest.approx(1200.0 * 0.06 * 0.04 * 0.004)
+
+
+def test_a_given_mass_sets_the_density_and_a_given_density_is_used_as_is() -> None:
+    by_mass = part_body(Part(RECTANGLE.vertices, thickness=5.0, mass=0.05), thickness=0.01,
+                        density=1200.0)  # fmt: skip
+    assert by_mass.mass == pytest.approx(0.05)
+    assert by_mass.thickness == pytest.approx(0.005)
+    by_density = part_body(Part(RECTANGLE.vertices, density=2700.0), thickness=0.01, density=1.0)
+    assert by_density.mass == pytest.approx(2700.0 * 0.06 * 0.04 * 0.01)
+
+
+@pytest.mark.parametrize(
+    ("part", "field"),
+    [
+        (Part(RECTANGLE.vertices, thickness=500.0), "thickness"),  # 0.5 m
+        (Part(RECTANGLE.vertices, thickness=0.1), "thickness"),  # 0.1 mm
+        (Part(RECTANGLE.vertices, mass=1e-9), "mass"),
+        (Part(RECTANGLE.vertices, density=1e6), "density"),
+    ],
+)
+def test_a_thickness_or_density_the_simulator_cannot_handle_is_a_part_error(
+    part: Part, field: str
+) -> None:
+    with pytest.raises(PartError) as info:
+        part_body(part, thickness=0.01, density=1200.0)
+    assert info.value.code == "invalid_part"
+    assert info.value.field == field
+    assert "outside what the simulator handles" in str(info.value)
