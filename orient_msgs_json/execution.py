@@ -56,7 +56,9 @@ class ExecuteResult(Document):
     """Outcome of one execution.
 
     ``failed_step`` is 1-based (None if ok); ``plan`` is None only when planning failed;
-    ``predicted_orientations`` are world yaws (rad); ``wall_s`` is wall time (s).
+    ``predicted_orientations`` are world yaws (rad); ``wall_s`` is wall time (s);
+    ``fault_code`` is the gripper's fault code (``part_tipped``, ``part_left_jaws``, …) when
+    the execution ended on a gripper fault, else None.
     """
 
     SCHEMA: ClassVar[str] = "execute_result"
@@ -70,6 +72,7 @@ class ExecuteResult(Document):
     predicted_orientations: tuple[float, ...]
     wall_s: float
     request_id: str | None = None
+    fault_code: str | None = None
 
     def __post_init__(self) -> None:
         if self.reason is not None and not isinstance(self.reason, FailureReason):
@@ -89,6 +92,7 @@ class ExecuteResult(Document):
             predicted_orientations=tuple(float(x) for x in data["predicted_orientations"]),
             wall_s=float(data["wall_s"]),
             request_id=data.get("request_id"),
+            fault_code=data.get("fault_code"),
         )
 
     def _body(self) -> dict[str, Any]:
@@ -104,6 +108,8 @@ class ExecuteResult(Document):
         }
         if self.request_id is not None:
             out["request_id"] = self.request_id
+        if self.fault_code is not None:
+            out["fault_code"] = self.fault_code
         return out
 
 

@@ -54,3 +54,18 @@ def pose_yaw(msg: Any) -> float:
     pose = getattr(msg, "pose", msg)
     q = pose.orientation
     return yaw_from_quaternion(q.x, q.y, q.z, q.w)
+
+
+def tilt_from_quaternion(x: float, y: float, z: float, w: float) -> float:
+    """Angle (rad, in [0, π]) between a body's z axis and the world's z axis for a unit
+    quaternion (x, y, z, w): 0 for a part lying flat on its base."""
+    cos_tilt = 1.0 - 2.0 * (x * x + y * y)
+    return math.acos(max(-1.0, min(1.0, cos_tilt)))
+
+
+def pose_tilt(msg: Any) -> float:
+    """Tilt (rad) of a ``geometry_msgs/msg/PoseStamped`` or ``Pose`` (see
+    :func:`tilt_from_quaternion`)."""
+    pose = getattr(msg, "pose", msg)
+    q = pose.orientation
+    return tilt_from_quaternion(q.x, q.y, q.z, q.w)

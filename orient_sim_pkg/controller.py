@@ -24,8 +24,9 @@ Contract (GripperCommand / GripperState, see the module docstring of ``sim_node`
   document, and every fault the action itself reports (part tipped or left the jaws, nothing
   between the jaws, timeout). Phase ``fault`` with the reason in ``fault`` is sticky: later
   commands are refused (and not acknowledged) until a reset.
-- A reset aborts whatever runs, places the part, and starts over: phase ``idle``, seq 0, jaw
-  angle and target 0, no fault.
+- A reset aborts whatever runs, places the part, and starts over: phase ``idle`` (jaws open,
+  gripper back at the wrist, jaw angle 0), seq 0, jaw angle and target 0, no fault, whatever
+  fault there was. That state is published before the reset returns.
 """
 
 from __future__ import annotations
@@ -402,5 +403,7 @@ class CellController:
             self._fault = None
             self._resets_pending -= 1
             self._loaded = True
-        job.done.set_result(placement)
+        # The cleared state goes out before the reset is answered: a client that resets after
+        # a fault and then executes at once finds the gripper idle, not the old fault.
         self.publish()
+        job.done.set_result(placement)

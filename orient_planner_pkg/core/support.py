@@ -84,14 +84,16 @@ def narrowest_width(hull: FloatArray) -> float:
     """The smallest width of a convex polygon over all directions (its length unit).
 
     The width function's minima sit where a hull edge is flush with a jaw (module docstring of
-    :mod:`.piecewise`), so the narrowest width is, over the edges, the smallest of the largest
-    distances of a vertex from the edge's line. Closed form, O(h²) for ``h`` hull vertices.
+    :mod:`.piecewise`), so the narrowest width is, over the edges, the smallest distance of the
+    edge's line from the vertex farthest from it: the vertex supporting the hull in the
+    direction opposite to the edge's outward normal (a normal-cone lookup). Closed form,
+    O(h log h) time and O(h) memory for ``h`` hull vertices.
 
     Args:
         hull: (h, 2) counter-clockwise convex hull, h ≥ 3, no repeated vertices.
     """
-    edges = np.roll(hull, -1, axis=0) - hull
-    lengths = np.hypot(edges[:, 0], edges[:, 1])
-    rel = hull[None, :, :] - hull[:, None, :]
-    dist = edges[:, None, 0] * rel[..., 1] - edges[:, None, 1] * rel[..., 0]
-    return float(np.min(dist.max(axis=1) / lengths))
+    normals = edge_normal_angles(hull)
+    far = hull[_SupportIndex(normals)(normals + np.pi)]
+    unit = np.c_[np.cos(normals), np.sin(normals)]
+    widths = np.einsum("ij,ij->i", hull - far, unit)
+    return float(np.min(widths))

@@ -60,6 +60,7 @@ def result_document(
         predicted_orientations=plan.final_orientations,
         wall_s=outcome.wall_s,
         request_id=request_id,
+        fault_code=outcome.fault,
     )
 
 

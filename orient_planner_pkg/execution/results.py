@@ -26,7 +26,8 @@ class ExecutionOutcome:
     """How an execution ended.
 
     ``failed_step`` is 1-based (None when ``ok`` or when no step was reached, e.g. planning
-    failed); ``steps_done`` counts completed steps; ``wall_s`` is the wall time in seconds.
+    failed); ``steps_done`` counts completed steps; ``wall_s`` is the wall time in seconds;
+    ``fault`` is the gripper's fault code (e.g. ``part_tipped``) when it reported one.
     """
 
     ok: bool
@@ -35,6 +36,7 @@ class ExecutionOutcome:
     failed_step: int | None = None
     reason: FailureReason | None = None
     message: str = ""
+    fault: str | None = None
 
     @staticmethod
     def failure_message(step: int | None, reason: FailureReason, detail: str) -> str:

@@ -9,6 +9,7 @@ command in flight is allowed to finish, so the gripper is left in a known phase)
 
 from __future__ import annotations
 
+import re
 import threading
 import time
 from collections.abc import Callable, Sequence
@@ -34,6 +35,12 @@ READY_PHASES: frozenset[str] = ROTATABLE_PHASES
 STALE_STATE_S = 1.0
 #: how often (s) an unacknowledged jaw angle command is published again
 REPUBLISH_PERIOD_S = 0.5
+#: longest wait (s) for a state newer than the request when the gripper looks faulted at the
+#: start: a reset that cleared the fault is answered after the cleared state is published, but
+#: on another topic, so the request that follows it can arrive first
+FAULT_RECHECK_S = 1.0
+#: a gripper fault text is ``"<code>: <message>"`` (GripperState.fault)
+_FAULT_CODE = re.compile(r"^([a-z][a-z0-9_]*):")
 
 
 @dataclass(frozen=True)
@@ -86,12 +93,26 @@ class SeqCounter:
 
 
 class _Stop(Exception):
-    """Internal: ends the run loop with a failure."""
+    """Internal: ends the run loop with a failure; ``fault`` is the gripper's fault code."""
 
-    def __init__(self, reason: FailureReason, detail: str) -> None:
+    def __init__(self, reason: FailureReason, detail: str, fault: str | None = None) -> None:
         super().__init__(detail)
         self.reason = reason
         self.detail = detail
+        self.fault = fault
+
+
+def fault_code(text: str | None) -> str | None:
+    """The code of a gripper fault text ``"<code>: <message>"`` (e.g. ``part_tipped``), or None
+    for no fault; a text without a code is ``unknown``."""
+    if text is None:
+        return None
+    found = _FAULT_CODE.match(text)
+    return found.group(1) if found else "unknown"
+
+
+def _fault_stop(detail: str, snapshot: GripperSnapshot) -> _Stop:
+    return _Stop(FailureReason.FAULT, detail, fault_code(snapshot.fault))
 
 
 def _fault_signature(state: TrackedState | None) -> tuple[int, str | None] | None:
@@ -164,6 +185,7 @@ class PlanRunner:
                 failed_step=current,
                 reason=stop.reason,
                 message=message,
+                fault=stop.fault,
             )
         on_status(StatusUpdate(of, of, ExecutionPhase.DONE))
         return ExecutionOutcome(
@@ -199,11 +221,23 @@ class PlanRunner:
             )
         snapshot = first.state.snapshot
         if snapshot.phase == "fault":
-            # faults are sticky until the gripper (or simulator) is reset
-            raise _Stop(
-                FailureReason.FAULT,
-                f"the gripper is in fault before the plan: {_describe(snapshot)}; reset it first",
+            # Faults are sticky until the gripper (or simulator) is reset. The fault may be one
+            # a reset has just cleared, its cleared state still on the way: refuse only if no
+            # state received after this request started shows the gripper out of fault.
+            started = self._clock()
+            recheck = self._port.wait_for(
+                lambda st: st.received_at >= started and st.snapshot.phase != "fault",
+                min(FAULT_RECHECK_S, settings.state_timeout),
+                newer_than=first.state.generation,
             )
+            if recheck.timed_out or recheck.state is None:
+                newest = self._port.latest or first.state
+                raise _fault_stop(
+                    "the gripper is in fault before the plan: "
+                    f"{_describe(newest.snapshot)}; reset it first",
+                    newest.snapshot,
+                )
+            snapshot = recheck.state.snapshot
         if snapshot.phase not in READY_PHASES:
             self._check_cancel(cancel)
             self._do("open", settings)
@@ -244,7 +278,7 @@ class PlanRunner:
             )
             if not wait.timed_out and wait.state is not None:
                 if _fresh_fault(wait.state, stale_fault):
-                    raise _Stop(FailureReason.FAULT, _describe(wait.state.snapshot))
+                    raise _fault_stop(_describe(wait.state.snapshot), wait.state.snapshot)
                 return
             if self._clock() >= deadline:
                 self._timeout(
@@ -281,13 +315,13 @@ class PlanRunner:
             )
         final = wait.state
         if final is not None and _fresh_fault(final, stale_fault):
-            raise _Stop(FailureReason.FAULT, f"{op} (seq {seq}): {_describe(final.snapshot)}")
+            raise _fault_stop(f"{op} (seq {seq}): {_describe(final.snapshot)}", final.snapshot)
 
     def _timeout(self, last: TrackedState | None, detail: str) -> NoReturn:
         """Raise the failure for a timed-out wait: a fault if the gripper sits in one."""
         newest = self._port.latest or last
         if newest is not None and newest.snapshot.phase == "fault":
-            raise _Stop(FailureReason.FAULT, f"{detail}; {_describe(newest.snapshot)}")
+            raise _fault_stop(f"{detail}; {_describe(newest.snapshot)}", newest.snapshot)
         age = ""
         if newest is not None:
             age = f"; last state {self._clock() - newest.received_at:.1f} s ago"

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from typing import Any, TypeVar
 
 from rcl_interfaces.srv import GetParameters
+from rclpy.parameter import parameter_value_to_python
 
 from orient_msgs_json import (
     Action,
@@ -39,7 +40,7 @@ from orient_msgs_json import (
 )
 from orient_msgs_json.graph import ServiceSpec, node_service
 from orient_planner_pkg.launch.errors import CellCallError, NotReadyError
-from orient_planner_pkg.ros_conversions import pose_yaw
+from orient_planner_pkg.ros_conversions import pose_tilt, pose_yaw
 from orient_planner_pkg.runtime import (
     LifecycleClient,
     NodeThread,
@@ -51,14 +52,18 @@ from orient_planner_pkg.runtime import (
 from orient_planner_pkg.runtime.lifecycle import ACTIVE
 
 D = TypeVar("D", bound=Document)
+#: how long one parameter request is waited for before it is sent again (s)
+PARAMETER_RETRY_S = 1.5
 
 
 @dataclass(frozen=True)
 class PoseSample:
-    """A part yaw (rad, world) from ``/part/pose`` and its monotonic receive time (s)."""
+    """A part yaw (rad, world) from ``/part/pose``, its monotonic receive time (s), and its
+    tilt (rad; 0: lying flat on its base)."""
 
     yaw: float
     received_at: float
+    tilt: float = 0.0
 
 
 class CellClient:
@@ -91,7 +96,7 @@ class CellClient:
 
     def _on_pose(self, msg: Any) -> None:
         with self._pose_lock:
-            self._pose = PoseSample(pose_yaw(msg), time.monotonic())
+            self._pose = PoseSample(pose_yaw(msg), time.monotonic(), pose_tilt(msg))
             self._pose_lock.notify_all()
 
     def _on_status(self, status: ExecutionStatus) -> None:
@@ -185,6 +190,35 @@ class CellClient:
         except ServiceCallError:
             return False
         return True
+
+    def parameter(self, node: str, name: str, timeout: float = 5.0) -> Any:
+        """The value of ``node``'s parameter ``name`` (None if the node has no such parameter
+        or it is unset).
+
+        Raises:
+            CellCallError: the node did not answer in time.
+        """
+        spec = ServiceSpec(
+            node_service(node, "get_parameters"),
+            "rcl_interfaces/srv/GetParameters",
+            qos.SERVICES_DEFAULT,
+        )
+        deadline = time.monotonic() + timeout
+        while True:
+            # a fresh client's first answer can be lost (rmw_fastrtps drops it while the
+            # client's reader is not matched yet: docs/rclpy-7.1.6.md), so it asks again
+            left = deadline - time.monotonic()
+            try:
+                answer = self.client(spec).call_message(
+                    GetParameters.Request(names=[name]), max(0.0, min(left, PARAMETER_RETRY_S))
+                )
+                break
+            except ServiceCallError as err:
+                if time.monotonic() >= deadline:
+                    raise CellCallError(str(err), code=err.code) from err
+        if not answer.values:
+            return None
+        return parameter_value_to_python(answer.values[0])
 
     def discover(self, services: Sequence[str], timeout: float) -> set[str]:
         """Which of ``services`` the ROS graph shows (servers discovered), polled for up to

@@ -12,7 +12,12 @@ class LaunchError(OrientCellError):
 
 
 class ChildExitedError(LaunchError):
-    """A child process ended while it was expected to run (the message holds its log tail)."""
+    """A child process ended while it was expected to run (the message holds its log tail);
+    ``exit_code`` is the child's (2: it refused a parameter value), None if unknown."""
+
+    def __init__(self, message: str, *, exit_code: int | None = None) -> None:
+        super().__init__(message)
+        self.exit_code = exit_code
 
 
 class NotReadyError(LaunchError):
@@ -27,3 +32,10 @@ class ParamsFileError(LaunchError):
     """A ROS parameters file cannot be read, is not one, or names what no node has."""
 
     code = "invalid_params_file"
+
+
+class BadInputError(LaunchError):
+    """The job's input cannot be used: the part (file, outline, thickness…) or the action was
+    refused by the planner or the simulator, with their code."""
+
+    code = "bad_input"

@@ -212,7 +212,8 @@ class ProcessGroup:
             name, code = gone[0]
             raise ChildExitedError(
                 f"{name} exited with code {code}; last lines of {self.log_path(name)}:\n"
-                + log_tail(self.log_path(name))
+                + log_tail(self.log_path(name)),
+                exit_code=code,
             )
 
 

@@ -16,8 +16,20 @@ a node or parameter name that the cell does not have is refused before anything 
 ``run`` uses a cell already answering on the domain, or starts one for the job. With
 ``--json`` stdout holds exactly one JSON document; progress and logs go to stderr.
 
-Exit codes: 0 ok (``run``: every trial within 2°), 1 ``run``: some trial missed / ``up``: a
-child died, 2 the cell could not be started or a call failed, 130 interrupted.
+Before its trials ``run`` prints the part's feasibility (from its ``thickness``, or the
+simulator's default thickness when it gives none): a part taller than its narrowest width is
+flagged with its reason, and run anyway. A faulted trial costs that trial only (the next
+trial's reset clears the fault); the summary counts the misses by cause: off_prediction,
+tipped, left_jaws, timeout, other.
+
+Exit codes:
+  0    ``run``: every trial ended on a predicted orientation (within 2°); ``up``: stopped cleanly
+  1    ``run``: some trial missed (see the misses by cause); ``up``: a child died
+  2    bad input: the part file, the part (outline, thickness, mass…) or a parameters file was
+       refused, or a node refused a parameter value
+  4    the cell could not start (a child died or never became ready, a cell already runs), or
+       stopped answering during the job
+  130  interrupted (SIGINT/SIGTERM)
 """
 
 from __future__ import annotations
@@ -34,32 +46,57 @@ from pathlib import Path
 from types import FrameType
 from typing import Any
 
-from orient_msgs_json import Action, OrientCellError, UnknownActionError, graph
+from orient_msgs_json import (
+    Action,
+    Feasibility,
+    OrientCellError,
+    Part,
+    PlanResponse,
+    RemoteError,
+    UnknownActionError,
+    graph,
+)
+from orient_planner_pkg.core.feasibility import assess_feasibility
 from orient_planner_pkg.launch.cell import (
     cell_session,
     default_children,
     default_log_dir,
     domain_from_env,
 )
-from orient_planner_pkg.launch.errors import LaunchError
+from orient_planner_pkg.launch.cell_client import CellClient
+from orient_planner_pkg.launch.errors import (
+    BadInputError,
+    CellCallError,
+    ChildExitedError,
+    LaunchError,
+    ParamsFileError,
+)
 from orient_planner_pkg.launch.params_file import check_params_file, with_params_file
 from orient_planner_pkg.launch.process_group import ChildSpec, executable
 from orient_planner_pkg.launch.trials import (
     RunSummary,
+    format_feasibility,
     format_progress,
     format_table,
     run_trials,
 )
 from orient_planner_pkg.nodes.live_view_settings import DEFAULT_PORT
-from orient_planner_pkg.parts import resolve_part
+from orient_planner_pkg.parts import PartFileError, resolve_part
 from orient_planner_pkg.recording.cell_recording import (
     default_bag_path,
     recorder_child,
     recording,
 )
 
-EXIT_OK, EXIT_FAILED, EXIT_SETUP, EXIT_INTERRUPTED = 0, 1, 2, 130
+EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_CELL, EXIT_INTERRUPTED = 0, 1, 2, 4, 130
+#: a node's exit code when it refuses a parameter value (``runtime.run_node``)
+NODE_BAD_PARAMETER = 2
+#: codes a simulator reset answers for a part or placement it cannot use (bad input)
+RESET_INPUT_CODES = frozenset(
+    {"invalid_part", "invalid_placement", "invalid_document", "non_finite", "number_too_large"}
+)
 LIVE_VIEW_CHILD = "live_view"
+EXIT_CODES_HELP = "exit codes:" + __doc__.split("Exit codes:", 1)[1].replace("``", "")
 
 
 class Interrupted(Exception):
@@ -203,8 +240,21 @@ def cmd_up(args: argparse.Namespace) -> int:
         return EXIT_OK
     except OrientCellError as err:
         _log(f"cannot bring the cell up: {err}")
-        return EXIT_SETUP
+        return exit_code_of(err)
     return EXIT_OK
+
+
+def exit_code_of(err: OrientCellError) -> int:
+    """The exit code for an error that ended a command: 2 for bad input (part, parameters
+    file, a node refusing a parameter value), 4 for a cell that could not start or stopped
+    answering."""
+    if isinstance(err, BadInputError | ParamsFileError | PartFileError):
+        return EXIT_BAD_INPUT
+    if isinstance(err, ChildExitedError) and err.exit_code == NODE_BAD_PARAMETER:
+        return EXIT_BAD_INPUT
+    if isinstance(err, LaunchError):
+        return EXIT_CELL
+    return EXIT_BAD_INPUT  # the contracts' errors: the part or the action
 
 
 def execute_job(
@@ -227,17 +277,31 @@ def execute_job(
         ) as session,
         recording(bag_path(args), session.group, args.domain_id, log_dir, progress),
     ):
-        plan = session.client.plan(part, action)
+        try:
+            plan = session.client.plan(part, action)
+        except CellCallError as err:
+            if isinstance(err.__cause__, RemoteError):  # the planner refused the part
+                raise BadInputError(f"the planner refused the part: {err}", code=err.code) from err
+            raise
         angles = ", ".join(f"{a:.4f}" for a in plan.jaw_angles)
         progress(f"plan for {part.name or args.part} ({action}): [{angles}] rad")
-        records = run_trials(
-            session.client,
-            part,
-            plan,
-            args.trials,
-            args.seed,
-            lambda i, n, r: progress(format_progress(i, n, r)),
-        )
+        feasibility, source = run_feasibility(session.client, part, plan)
+        progress(format_feasibility(feasibility, part.units, source))
+        try:
+            records = run_trials(
+                session.client,
+                part,
+                plan,
+                args.trials,
+                args.seed,
+                lambda i, n, r: progress(format_progress(i, n, r)),
+            )
+        except CellCallError as err:
+            if isinstance(err.__cause__, RemoteError) and err.code in RESET_INPUT_CODES:
+                raise BadInputError(
+                    f"the simulator refused the part: {err}", code=err.code
+                ) from err
+            raise
     return RunSummary(
         part=part.to_dict(),
         action=action,
@@ -245,6 +309,28 @@ def execute_job(
         trials=records,
         wall_time_s=time.monotonic() - start,
         bag=bag_path(args),
+        feasibility=feasibility,
+    )
+
+
+def run_feasibility(
+    client: CellClient, part: Part, plan: PlanResponse
+) -> tuple[Feasibility | None, str]:
+    """The part's feasibility for this job and where its thickness came from: the plan's (the
+    part's own thickness), or, for a part that gives none, the simulator's ``part_thickness``
+    (read from the running ``feeder_sim``), or None if that cannot be read."""
+    if part.thickness is not None or plan.feasibility is None:
+        return plan.feasibility, "the part's own" if part.thickness is not None else ""
+    try:
+        metres = client.parameter(graph.SIMULATOR_NODE, "part_thickness")
+    except CellCallError:
+        return None, ""
+    if not isinstance(metres, float | int) or metres <= 0:
+        return None, ""
+    thickness = float(metres) / part.metres_per_unit
+    return (
+        assess_feasibility(plan.plan.hull, thickness, part.units),
+        f"the simulator's default, {float(metres):g} m",
     )
 
 
@@ -258,7 +344,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         return EXIT_INTERRUPTED
     except OrientCellError as err:  # the cell, a call, the part or the action
         _log(f"run failed: {err}")
-        return EXIT_SETUP
+        return exit_code_of(err)
     if args.json:
         print(json.dumps(summary.to_dict(), allow_nan=False), flush=True)
     else:
@@ -285,7 +371,12 @@ def _action(text: str) -> str:
 
 def build_parser() -> argparse.ArgumentParser:
     """The ``orient-cell`` argument parser."""
-    parser = argparse.ArgumentParser(prog="orient-cell", description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(
+        prog="orient-cell",
+        description=__doc__.split("\n\n")[0],
+        epilog=EXIT_CODES_HELP,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     common = argparse.ArgumentParser(add_help=False)
     common.add_argument(
         "--domain-id",
@@ -320,7 +411,17 @@ def build_parser() -> argparse.ArgumentParser:
     )
     up.set_defaults(func=cmd_up)
 
-    run = sub.add_parser("run", parents=[common], help="orient a part in repeated trials")
+    run = sub.add_parser(
+        "run",
+        parents=[common],
+        help="orient a part in repeated trials",
+        description="Orient a part in repeated trials: plan it, print its feasibility, then "
+        "reset the simulated part at a random pose and execute the plan, TRIALS times; a "
+        "faulted trial costs that trial only. The summary counts misses by cause "
+        "(off_prediction, tipped, left_jaws, timeout, other).",
+        epilog=EXIT_CODES_HELP,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     run.add_argument("--part", required=True, help="part file, or a shipped part's name")
     run.add_argument("--action", required=True, type=_action, help="squeeze | push-grasp")
     run.add_argument("--trials", type=_positive_int, default=10)
