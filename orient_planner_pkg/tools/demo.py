@@ -41,7 +41,11 @@ from orient_planner_pkg.recording.cell_recording import (
     recorder_child,
     recording,
 )
-from orient_planner_pkg.tools.cell_cli import Interrupted, install_signal_handlers
+from orient_planner_pkg.tools.cell_cli import (
+    Interrupted,
+    install_signal_handlers,
+    run_feasibility,
+)
 from orient_planner_pkg.tools.plan_cli import format_plan
 
 PART = "fourgon"
@@ -96,6 +100,7 @@ def run_demo(domain_id: int, bag: Path, trials: int = TRIALS, seed: int = SEED) 
         for action in ACTIONS:
             start = time.monotonic()
             plan = session.client.plan(part, action)
+            feasibility, _source = run_feasibility(session.client, part, plan)
             records = run_trials(
                 session.client,
                 part,
@@ -104,8 +109,9 @@ def run_demo(domain_id: int, bag: Path, trials: int = TRIALS, seed: int = SEED) 
                 seed,
                 _progress(action),
             )
+            wall = time.monotonic() - start
             summaries.append(
-                RunSummary(part.to_dict(), action, plan, records, time.monotonic() - start)
+                RunSummary(part.to_dict(), action, plan, records, wall, feasibility=feasibility)
             )
     return summaries
 
