@@ -66,3 +66,21 @@ def assess_feasibility(hull: ArrayLike, thickness: float | None, units: str = "m
     return Feasibility(
         feasible=not reasons, reasons=tuple(reasons), thickness=thickness, narrowest_width=width
     )
+
+
+def format_feasibility(feasibility: Feasibility | None, units: str, source: str = "") -> str:
+    """One line (or more, one per reason) on the part's feasibility, for people."""
+    if feasibility is None:
+        return "feasibility: not checked (no thickness known)"
+    if feasibility.thickness is None:
+        return "feasibility: not checked (the part gives no thickness)"
+    where = f" ({source})" if source else ""
+    numbers = (
+        f"thickness {feasibility.thickness:.4g} {units}{where}, narrowest width "
+        f"{feasibility.narrowest_width:.4g} {units}"
+    )
+    if feasibility.feasible:
+        return f"feasibility: ok ({numbers})"
+    lines = [f"feasibility: NOT FEASIBLE ({numbers}); trials may fault:"]
+    lines += [f"  {r.code}: {r.message}" for r in feasibility.reasons]
+    return "\n".join(lines)

@@ -30,6 +30,7 @@ from orient_msgs_json import (
     PlanResponse,
     SimResetResult,
 )
+from orient_planner_pkg.core.feasibility import format_feasibility
 from orient_planner_pkg.execution.tracker import angle_distance
 from orient_planner_pkg.launch.cell_client import PoseSample
 from orient_planner_pkg.launch.errors import CellCallError
@@ -244,24 +245,6 @@ def miss_cause(
     if tilt > TIPPED_TILT_RAD:
         return "tipped"  # done, yet off its base: never a silent wrong result
     return None if error_deg <= OK_TOLERANCE_DEG else "off_prediction"
-
-
-def format_feasibility(feasibility: Feasibility | None, units: str, source: str = "") -> str:
-    """One line (or more, one per reason) on the part's feasibility, for people."""
-    if feasibility is None:
-        return "feasibility: not checked (no thickness known)"
-    if feasibility.thickness is None:
-        return "feasibility: not checked (the part gives no thickness)"
-    where = f" ({source})" if source else ""
-    numbers = (
-        f"thickness {feasibility.thickness:.4g} {units}{where}, narrowest width "
-        f"{feasibility.narrowest_width:.4g} {units}"
-    )
-    if feasibility.feasible:
-        return f"feasibility: ok ({numbers})"
-    lines = [f"feasibility: NOT FEASIBLE ({numbers}); trials may fault:"]
-    lines += [f"  {r.code}: {r.message}" for r in feasibility.reasons]
-    return "\n".join(lines)
 
 
 def format_table(summary: RunSummary) -> str:

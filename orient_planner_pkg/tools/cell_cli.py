@@ -56,7 +56,7 @@ from orient_msgs_json import (
     UnknownActionError,
     graph,
 )
-from orient_planner_pkg.core.feasibility import assess_feasibility
+from orient_planner_pkg.core.feasibility import assess_feasibility, format_feasibility
 from orient_planner_pkg.launch.cell import (
     cell_session,
     default_children,
@@ -75,7 +75,6 @@ from orient_planner_pkg.launch.params_file import check_params_file, with_params
 from orient_planner_pkg.launch.process_group import ChildSpec, executable
 from orient_planner_pkg.launch.trials import (
     RunSummary,
-    format_feasibility,
     format_progress,
     format_table,
     run_trials,

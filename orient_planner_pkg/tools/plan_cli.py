@@ -18,6 +18,7 @@ from pathlib import Path
 from orient_msgs_json import ACTIONS, Action, ContractError, OrientCellError, Part, Tolerance
 
 from ..core import Plan, plan, transfer_function
+from ..core.feasibility import assess_feasibility, format_feasibility
 from ..parts import DrawingOptions, DrawingPart, PartFileError, resolve_part_source
 from ..parts.drawing_source import DEFAULT_CHORD_TOL_MM
 
@@ -251,6 +252,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(json.dumps(result.to_dict()))
     else:
         print(format_plan(result, doc.name or "part"))
+        if doc.thickness is not None:  # the planner ignores it; the cell may not
+            feasibility = assess_feasibility(result.hull, doc.thickness, doc.units)
+            print(format_feasibility(feasibility, doc.units, "the part's own"))
         if args.plot is not None:
             print(f"figure: {args.plot}")
         if args.animate is not None:

@@ -304,3 +304,40 @@ def test_an_unreadable_initial_part_fails_configure_with_the_reason(tmp_path: Pa
     with NodeProcess([*FEEDER, "--ros-args", "-p", f"initial_part:={missing}"], domain) as proc:
         assert proc.proc.wait(60.0) == 1
         assert "cannot start: StartupError: configure failed: PartFileError" in proc.output()
+
+
+def test_a_reset_builds_the_prism_from_the_parts_own_thickness(
+    feeder: tuple[NodeProcess, CellClient],
+) -> None:
+    _, cell = feeder
+
+    def outline_top() -> float | None:
+        """z (m) of the newest part outline marker: the prism's top face."""
+        with cell._lock:
+            newest = cell.markers[-1] if cell.markers else None
+        parts = [m for m in newest.markers if m.ns == "part"] if newest is not None else []
+        return float(parts[0].points[0].z) if parts else None
+
+    for thickness_mm in (5.0, 17.0, 5.0):  # each differs from the prism before it
+        part = {**_part(RECT_MM, "r"), "thickness": thickness_mm, "mass": 0.02}
+        assert cell.reset({"part": part, "yaw": 0.2}).success
+        expected = thickness_mm / 1000.0
+        wait_for(lambda e=expected: outline_top() == pytest.approx(e, abs=1e-9), 10.0)
+
+
+def test_a_thickness_or_mass_the_simulator_cannot_build_is_refused_at_its_field(
+    feeder: tuple[NodeProcess, CellClient],
+) -> None:
+    _, cell = feeder
+    cases = [
+        ({"thickness": 500.0}, "invalid_part", "/part/thickness"),
+        ({"density": 1e6}, "invalid_part", "/part/density"),
+        ({"mass": 0.01, "density": 900.0}, "invalid_document", "/part/density"),
+        ({"thickness": -1.0}, "invalid_document", "/part/thickness"),
+    ]
+    for fields, code, pointer in cases:
+        resp = cell.reset({"part": {**_part(RECT_MM, "r"), **fields}})
+        assert not resp.success, fields
+        error = json.loads(resp.message)["error"]
+        assert (error["code"], error["field"]) == (code, pointer), error
+    assert cell.reset({"part": _part(RECT_MM, "r"), "yaw": 0.2}).success  # still serving

@@ -7,7 +7,7 @@ import pytest
 
 from orient_msgs_json import ExecuteResult, FailureReason, InvalidDocumentError, PlanResponse
 from orient_planner_pkg import plan
-from orient_planner_pkg.core.feasibility import assess_feasibility
+from orient_planner_pkg.core.feasibility import assess_feasibility, format_feasibility
 from orient_planner_pkg.launch.errors import (
     BadInputError,
     CellCallError,
@@ -21,7 +21,6 @@ from orient_planner_pkg.launch.trials import (
     TIPPED_TILT_RAD,
     RunSummary,
     TrialRecord,
-    format_feasibility,
     format_table,
     miss_cause,
 )

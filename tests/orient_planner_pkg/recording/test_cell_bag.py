@@ -113,7 +113,8 @@ def test_requests_check_reports_no_difference_on_the_committed_bag(ros_domain: i
     # the older launcher's readiness probe ('{}') is in this bag; it is skipped, not re-sent
     assert report["skipped"] == 1 and report["requests"][0]["skipped"] is True
     assert report["same"] == len(report["requests"]) - 1 >= 1
-    assert all(r["added"] == ["/units"] for r in report["requests"][1:])
+    # fields answers gained since the bag was recorded: units, and feasibility (issue 8)
+    assert all(set(r["added"]) == {"/units", "/feasibility"} for r in report["requests"][1:])
 
 
 def test_orient_cell_up_records_until_sigterm_and_no_bag_turns_it_off(

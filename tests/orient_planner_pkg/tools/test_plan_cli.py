@@ -151,3 +151,24 @@ def test_a_negative_tolerance_is_invalid_input() -> None:
     done = run("fourgon", "--tolerance", "-1")
     assert done.returncode == 2
     assert done.stderr.startswith("error: the vertex tolerance must be finite and at least 0")
+
+
+def test_a_part_file_with_a_thickness_gets_its_feasibility_printed(tmp_path: Path) -> None:
+    tall = tmp_path / "tall.json"
+    tall.write_text(json.dumps({"vertices": [[-20, -4], [20, -4], [20, 4], [-20, 4]],
+                                "thickness": 50, "mass": 0.02}))  # fmt: skip
+    done = run(str(tall))
+    assert done.returncode == 0, done.stderr  # planned all the same
+    assert "feasibility: NOT FEASIBLE (thickness 50 mm (the part's own), narrowest width 8 mm)" in (
+        done.stdout
+    )
+    assert "taller_than_narrowest_width" in done.stdout
+    flat = tmp_path / "flat.json"
+    flat.write_text(json.dumps({"vertices": [[-20, -4], [20, -4], [20, 4], [-20, 4]],
+                                "thickness": 3}))  # fmt: skip
+    assert "feasibility: ok" in run(str(flat)).stdout
+    assert "feasibility" not in run("rectangle").stdout  # no thickness, nothing to say
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps({"vertices": [[0, 0], [4, 0], [0, 3]], "thickness": 0}))
+    refused = run(str(bad))
+    assert refused.returncode == 2 and "/thickness" in refused.stderr
