@@ -215,4 +215,10 @@ class FeederSim:
 
     def _timed(self, outcome: ActionOutcome) -> ActionOutcome:
         self._sim_time += outcome.duration
+        if outcome.fault is None and outcome.steps:
+            # The part is checked every few steps while an action runs; once more at its end,
+            # so a tip in the last steps of a plan's last action is a fault, not a silent miss.
+            fault = actions.check_part(self.world)
+            if fault is not None:
+                return ActionOutcome(fault, outcome.duration, outcome.steps)
         return outcome
