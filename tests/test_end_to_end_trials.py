@@ -236,7 +236,7 @@ class MissedPredictions(AssertionError):
 PHYSICS_PENDING = {
     "convex": True,
     "integer": True,
-    "symmetric": True,
+    "symmetric": False,  # 4 of 5 seeds fault: a lucky pair of trials must not fail the test
     "near_regular": False,  # a wall-time timeout: strictness would make it flaky
 }
 
