@@ -20,7 +20,9 @@ from orient_msgs_json import graph
 from orient_planner_pkg.launch.cell_client import CellClient
 from orient_planner_pkg.launch.errors import LaunchError
 from orient_planner_pkg.launch.process_group import (
+    LOCAL_DISCOVERY,
     ChildSpec,
+    Discovery,
     ProcessGroup,
     executable,
     ros_environment,
@@ -96,9 +98,9 @@ def quiet_domain(candidates: Sequence[int], listen_s: float = DISCOVERY_S) -> in
     return candidates[-1]
 
 
-def use_cell_environment(domain_id: int) -> None:
+def use_cell_environment(domain_id: int, discovery: Discovery = LOCAL_DISCOVERY) -> None:
     """Put the cell's ROS settings into this process's environment (before rclpy starts)."""
-    os.environ.update(ros_environment(domain_id, {}))
+    os.environ.update(ros_environment(domain_id, {}, discovery))
 
 
 @dataclass
@@ -125,6 +127,7 @@ def cell_session(
     reuse: bool = True,
     refuse_running: bool = False,
     log: Callable[[str], None] = lambda _m: None,
+    discovery: Discovery = LOCAL_DISCOVERY,
 ) -> Iterator[CellSession]:
     """A ready cell.
 
@@ -134,7 +137,8 @@ def cell_session(
     and its services discovered) or refused (``refuse_running``: a second cell on one domain
     would fight over the gripper topics). Otherwise ``children`` are started now (managed ones
     unconfigured, then driven through configure and activate) and stopped on exit (bounded
-    waits).
+    waits). ``discovery`` (default: localhost only) is the discovery of this client and of the
+    children started.
 
     Raises:
         NotReadyError: the cell was not ready within ``ready_timeout`` s.
@@ -142,7 +146,7 @@ def cell_session(
         CellCallError: a managed child failed to configure or activate (its reason given).
         LaunchError: a child could not be started, or a cell already runs (``refuse_running``).
     """
-    use_cell_environment(domain_id)
+    use_cell_environment(domain_id, discovery)
     services = [s for spec in children for s in spec.services]
     nodes = [(spec.node, spec.managed) for spec in children if spec.node is not None]
     with CellClient(domain_id) as client:
@@ -158,7 +162,7 @@ def cell_session(
                 waited = client.wait_ready(nodes, services, ready_timeout)
                 yield CellSession(client, None, waited)
                 return
-        group = ProcessGroup(children, log_dir, ros_environment(domain_id))
+        group = ProcessGroup(children, log_dir, ros_environment(domain_id, None, discovery))
         log(f"starting {', '.join(s.name for s in children)}; logs in {log_dir}")
         start = time.monotonic()
         group.start()

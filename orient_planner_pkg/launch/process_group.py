@@ -19,11 +19,11 @@ import signal
 import subprocess
 import sys
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import TracebackType
-from typing import IO
+from typing import IO, Literal, get_args
 
 from orient_planner_pkg.launch.errors import ChildExitedError, LaunchError
 
@@ -35,7 +35,9 @@ class ChildSpec:
     """One child: ``name`` (also its log file name), ``argv``, its ROS ``node`` name (None: not
     a node the launcher waits for), whether that node is ``managed`` (a lifecycle node the
     launcher drives to active), the services that must be discovered before it counts as
-    ready, and extra environment variables."""
+    ready, and extra environment variables. ``restart_argv`` (None: the same argv again)
+    gives the argv of restart ``k`` (1, 2, …) from the argv it was started with: the recorder
+    writes each restart into a new file of its recording."""
 
     name: str
     argv: tuple[str, ...]
@@ -43,6 +45,11 @@ class ChildSpec:
     env: Mapping[str, str] = field(default_factory=dict)
     node: str | None = None
     managed: bool = False
+    restart_argv: Callable[[tuple[str, ...], int], tuple[str, ...]] | None = None
+
+    def argv_for_restart(self, k: int) -> tuple[str, ...]:
+        """The argv of restart ``k`` (≥ 1)."""
+        return self.argv if self.restart_argv is None else self.restart_argv(self.argv, k)
 
 
 @dataclass(frozen=True)
@@ -55,9 +62,51 @@ class ChildExit:
     killed: bool
 
 
-def ros_environment(domain_id: int, base: Mapping[str, str] | None = None) -> dict[str, str]:
-    """``base`` (default ``os.environ``) with the cell's ROS settings: the domain id,
-    localhost-only discovery, unbuffered Python output.
+DiscoveryRange = Literal["LOCALHOST", "SUBNET", "OFF", "SYSTEM_DEFAULT"]
+DISCOVERY_RANGES: tuple[DiscoveryRange, ...] = get_args(DiscoveryRange)
+
+
+@dataclass(frozen=True)
+class Discovery:
+    """How the cell's nodes find each other (ROS 2's ``ROS_AUTOMATIC_DISCOVERY_RANGE`` and
+    ``ROS_STATIC_PEERS``): ``LOCALHOST`` (the default: only processes on this machine),
+    ``SUBNET`` (multicast on the attached networks, for a controller on another host), ``OFF``
+    (only the static peers) or ``SYSTEM_DEFAULT``; ``static_peers`` are addresses (IPs or host
+    names) to contact by unicast whatever the range.
+
+    Raises:
+        LaunchError: an unknown range, or an empty or blank peer.
+    """
+
+    range: DiscoveryRange = "LOCALHOST"
+    static_peers: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        if self.range not in DISCOVERY_RANGES:
+            raise LaunchError(
+                f"discovery range must be one of {', '.join(DISCOVERY_RANGES)}, got {self.range!r}"
+            )
+        for peer in self.static_peers:
+            if not peer.strip() or any(c in peer for c in ";, \t"):
+                raise LaunchError(f"a static peer is one address or host name, got {peer!r}")
+
+    def environment(self) -> dict[str, str]:
+        """The environment variables that set this discovery."""
+        return {
+            "ROS_AUTOMATIC_DISCOVERY_RANGE": self.range,
+            "ROS_STATIC_PEERS": ";".join(self.static_peers),
+        }
+
+
+#: the default: only processes on this machine
+LOCAL_DISCOVERY = Discovery()
+
+
+def ros_environment(
+    domain_id: int, base: Mapping[str, str] | None = None, discovery: Discovery = LOCAL_DISCOVERY
+) -> dict[str, str]:
+    """``base`` (default ``os.environ``) with the cell's ROS settings: the domain id, the
+    discovery range and static peers (default: localhost only, no peers), unbuffered output.
 
     Raises:
         LaunchError: ``domain_id`` is outside 0–232.
@@ -67,9 +116,9 @@ def ros_environment(domain_id: int, base: Mapping[str, str] | None = None) -> di
     env = dict(os.environ if base is None else base)
     env.update(
         ROS_DOMAIN_ID=str(domain_id),
-        ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
         PYTHONUNBUFFERED="1",
         RCUTILS_LOGGING_BUFFERED_STREAM="0",
+        **discovery.environment(),
     )
     return env
 
@@ -121,25 +170,72 @@ class ProcessGroup:
         self.log_dir.mkdir(parents=True, exist_ok=True)
         try:
             for spec in self.specs:
-                path = self.log_dir / f"{spec.name}.log"
-                log = path.open("ab")
-                try:
-                    proc = subprocess.Popen(
-                        list(spec.argv),
-                        env={**self.env, **spec.env},
-                        stdin=subprocess.DEVNULL,
-                        stdout=log,
-                        stderr=subprocess.STDOUT,
-                        start_new_session=True,
-                        preexec_fn=_die_with_parent,
-                    )
-                except OSError as err:
-                    log.close()
-                    raise LaunchError(f"cannot start {spec.name} ({spec.argv[0]}): {err}") from err
-                self._children.append(_Child(spec, proc, log, path))
+                self._children.append(self._spawn(spec, spec.argv))
         except LaunchError:
             self.stop()
             raise
+
+    def _spawn(self, spec: ChildSpec, argv: Sequence[str]) -> _Child:
+        path = self.log_dir / f"{spec.name}.log"
+        log = path.open("ab")
+        try:
+            proc = subprocess.Popen(
+                list(argv),
+                env={**self.env, **spec.env},
+                stdin=subprocess.DEVNULL,
+                stdout=log,
+                stderr=subprocess.STDOUT,
+                start_new_session=True,
+                preexec_fn=_die_with_parent,
+            )
+        except OSError as err:
+            log.close()
+            raise LaunchError(f"cannot start {spec.name} ({argv[0]}): {err}") from err
+        return _Child(spec, proc, log, path)
+
+    def _child(self, name: str) -> _Child:
+        for child in self._children:
+            if child.spec.name == name:
+                return child
+        raise LaunchError(f"no child named {name!r}")
+
+    def returncode(self, name: str) -> int | None:
+        """Child ``name``'s exit code (negative: the signal that ended it), None while it runs.
+
+        Raises:
+            LaunchError: no such child.
+        """
+        return self._child(name).proc.poll()
+
+    def kill(self, name: str) -> int | None:
+        """SIGKILL child ``name``'s process group and wait (bounded) for it; its exit code.
+
+        Raises:
+            LaunchError: no such child.
+        """
+        child = self._child(name)
+        _signal_group(child.proc, signal.SIGKILL)
+        with contextlib.suppress(subprocess.TimeoutExpired):
+            child.proc.wait(self.kill_timeout)
+        return child.proc.poll()
+
+    def restart(self, name: str, argv: Sequence[str] | None = None, note: str = "") -> int:
+        """Start child ``name`` again (it must have ended), with ``argv`` (default: its spec's),
+        appending to the same log after a line with ``note``; returns the new pid.
+
+        Raises:
+            LaunchError: no such child, it still runs, or it cannot be started.
+        """
+        old = self._child(name)
+        if old.proc.poll() is None:
+            raise LaunchError(f"{name} is still running (pid {old.proc.pid})")
+        _signal_group(old.proc, signal.SIGKILL)  # anything it left in its group
+        with contextlib.suppress(OSError):
+            old.log.write(f"\n--- orient-cell: {note or 'restarted'} ---\n".encode())
+            old.log.close()
+        new = self._spawn(old.spec, tuple(argv) if argv is not None else old.spec.argv)
+        self._children[self._children.index(old)] = new
+        return new.proc.pid
 
     def stop(self) -> list[ChildExit]:
         """Stop every child: SIGTERM to each process group, a bounded wait, then SIGKILL.

@@ -56,7 +56,8 @@ class Bag:
     """Everything in one MCAP file, messages in file order (log-time order for this recorder).
 
     ``statistics`` is ``None`` when the file has no summary (killed writer); ``metadata`` is the
-    ``rosbag2`` record, ``None`` when absent.
+    ``rosbag2`` record, ``None`` when absent; ``pieces`` the files when several were read as one
+    recording (:func:`~.pieces.read_recording`).
     """
 
     path: Path
@@ -69,6 +70,12 @@ class Bag:
     metadata_records: dict[str, dict[str, str]] = field(default_factory=dict)
     truncated: bool = False
     chunk_count: int = 0
+    pieces: tuple[Path, ...] = ()  # the files of a recording read as one (see .pieces)
+
+    @property
+    def files(self) -> tuple[Path, ...]:
+        """The files this bag was read from."""
+        return self.pieces or (self.path,)
 
     @property
     def topics(self) -> dict[str, BagTopic]:

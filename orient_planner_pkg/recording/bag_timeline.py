@@ -172,8 +172,8 @@ def bag_info(bag: Bag) -> BagInfo:
         topics.append(TopicLine(topic.name, topic.type_name, len(times), rate))
     distro = bag.metadata.ros_distro if bag.metadata else ""
     return BagInfo(
-        path=str(bag.path),
-        size_bytes=bag.path.stat().st_size,
+        path=", ".join(str(f) for f in bag.files),
+        size_bytes=sum(f.stat().st_size for f in bag.files),
         ros_distro=distro,
         start_ns=bag.start_ns,
         end_ns=bag.end_ns,

@@ -31,6 +31,7 @@ from orient_planner_pkg.launch.process_group import (
     executable,
     ros_environment,
 )
+from orient_planner_pkg.recording.pieces import restart_piece
 
 RECORDER_CHILD = "recorder"
 #: topics whose subscription :func:`recording` waits for before the job starts (DDS discovery
@@ -53,7 +54,18 @@ def recorder_child(output: Path | str, python: str = sys.executable, **params: A
     argv += ["--ros-args", "-p", f"output:={output}"]
     for key, value in params.items():
         argv += ["-p", f"{key}:={value}"]
-    return ChildSpec(RECORDER_CHILD, tuple(argv))
+    return ChildSpec(RECORDER_CHILD, tuple(argv), restart_argv=next_piece_argv)
+
+
+def next_piece_argv(argv: tuple[str, ...], k: int) -> tuple[str, ...]:
+    """``argv`` of a recorder child with its ``output:=PATH`` replaced by restart ``k``'s piece
+    (``<stem>.restart<k>.mcap``): a restarted recorder goes on in a new file of its recording
+    and leaves its predecessor's file as it was."""
+    out = list(argv)
+    for i, arg in enumerate(out):
+        if arg.startswith("output:="):
+            out[i] = f"output:={restart_piece(arg.removeprefix('output:='), k)}"
+    return tuple(out)
 
 
 def wait_until_recording(

@@ -5,7 +5,8 @@ services), then one timeline per trial (plan requested, gripper commands and ack
 faults, final pose against prediction). ``--plot`` also draws jaw angle, jaw gap and part yaw
 against time. ``--json`` prints the same as one JSON document instead. ``--repair OUT`` first
 rewrites a bag whose recorder was killed (no summary) into a complete one at OUT and reports on
-that. Exit codes: 0 ok, 2 the bag cannot be read.
+that. A recording whose recorder was restarted (``BAG``, ``<stem>.restart1.mcap``…, and their
+splits) is read as one bag. Exit codes: 0 ok, 2 the bag cannot be read.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from orient_planner_pkg.recording.bag_plot import plot_bag, plot_data
-from orient_planner_pkg.recording.bag_reader import Decoders, read_bag
+from orient_planner_pkg.recording.bag_reader import Decoders
 from orient_planner_pkg.recording.bag_repair import repair_bag
 from orient_planner_pkg.recording.bag_timeline import (
     bag_info,
@@ -28,6 +29,7 @@ from orient_planner_pkg.recording.bag_timeline import (
     format_timeline,
 )
 from orient_planner_pkg.recording.errors import RecordingError
+from orient_planner_pkg.recording.pieces import read_recording
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -52,7 +54,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             repaired = repair_bag(path, args.repair)
             print(f"repaired {path} -> {args.repair}: {repaired.message_count} messages\n")
             path = args.repair
-        bag = read_bag(path)
+        bag = read_recording(path)
         decoders = Decoders(bag)
         info = bag_info(bag)
         trials = [] if args.no_timeline else build_timeline(bag, decoders)

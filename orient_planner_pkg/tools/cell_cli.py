@@ -30,6 +30,7 @@ import sys
 import threading
 import time
 from collections.abc import Callable, Sequence
+from functools import partial
 from pathlib import Path
 from types import FrameType
 from typing import Any
@@ -43,7 +44,22 @@ from orient_planner_pkg.launch.cell import (
 )
 from orient_planner_pkg.launch.errors import LaunchError
 from orient_planner_pkg.launch.params_file import check_params_file, with_params_file
-from orient_planner_pkg.launch.process_group import ChildSpec, executable
+from orient_planner_pkg.launch.process_group import (
+    DISCOVERY_RANGES,
+    ChildSpec,
+    Discovery,
+    executable,
+    transition_failure,
+)
+from orient_planner_pkg.launch.supervision import (
+    STATE_FILE,
+    ChildState,
+    RespawnPolicy,
+    Supervisor,
+    format_state,
+    launcher_alive,
+    read_state,
+)
 from orient_planner_pkg.launch.trials import (
     RunSummary,
     format_progress,
@@ -166,11 +182,29 @@ def _children(args: argparse.Namespace, sim: bool) -> list[ChildSpec]:
     return children
 
 
+def respawn_policy(args: argparse.Namespace) -> RespawnPolicy:
+    """The supervisor's back-off from ``up``'s options."""
+    return RespawnPolicy(
+        delay_s=args.respawn_delay,
+        max_delay_s=max(args.respawn_delay, args.respawn_max_delay),
+        max_restarts=args.max_restarts,
+        window_s=args.respawn_window,
+    )
+
+
+def discovery(args: argparse.Namespace) -> Discovery:
+    """The discovery range and static peers from the common options."""
+    peers = tuple(p.strip() for text in args.static_peers or () for p in text.split(","))
+    return Discovery(range=args.discovery_range, static_peers=tuple(p for p in peers if p))
+
+
 def cmd_up(args: argparse.Namespace) -> int:
-    """Start the cell and keep it up until a signal; returns the exit code."""
+    """Start the cell and keep it up (supervised) until a signal; returns the exit code."""
     stopping = install_signal_handlers()
     log_dir = Path(args.log_dir) if args.log_dir else default_log_dir()
+    supervisor: Supervisor | None = None
     try:
+        policy = respawn_policy(args)
         with (
             cell_session(
                 args.domain_id,
@@ -180,31 +214,83 @@ def cmd_up(args: argparse.Namespace) -> int:
                 reuse=False,
                 refuse_running=not args.force,
                 log=_log,
+                discovery=discovery(args),
             ) as session,
             recording(bag_path(args), session.group, args.domain_id, log_dir, _log, wait_s=0),
         ):
             group = session.group
             if group is None:  # reuse=False always starts
                 raise LaunchError("no process group")
+            client = session.client
+
+            def bring_up(spec: ChildSpec) -> None:
+                if spec.node is not None:
+                    reason = partial(transition_failure, group.log_path(spec.name))
+                    client.bring_up(spec.node, reason, args.ready_timeout)
+
+            supervisor = Supervisor(
+                group,
+                policy,
+                bring_up=bring_up,
+                log=_log,
+                state_path=log_dir / STATE_FILE,
+                extra={"domain_id": args.domain_id, "log_dir": str(log_dir)},
+            )
             pids = ", ".join(f"{n}={p}" for n, p in group.pids.items())
             _log(f"cell up on ROS_DOMAIN_ID={args.domain_id} ({pids}); Ctrl-C to stop")
             if getattr(args, "foxglove", None) is not None:
                 url = _live_view_url(log_dir / f"{LIVE_VIEW_CHILD}.log")
                 _log(f"Foxglove live view on {url or '(not serving yet: see its log)'}")
             while not stopping.is_set():
-                gone = group.exited()
-                if gone:
-                    name, code = gone[0]
-                    _log(f"{name} exited with code {code}; stopping the cell")
-                    return EXIT_FAILED
+                if args.no_respawn:
+                    gone = group.exited()
+                    if gone:
+                        name, code = gone[0]
+                        _log(f"{name} exited with code {code}; stopping the cell")
+                        return EXIT_FAILED
+                else:
+                    supervisor.poll()
                 time.sleep(0.2)
     except Interrupted as sig:
         _log(f"{sig}: cell stopped")
-        return EXIT_OK
     except OrientCellError as err:
         _log(f"cannot bring the cell up: {err}")
         return EXIT_SETUP
+    finally:
+        if supervisor is not None:
+            supervisor.stopped()
+    if supervisor is not None and supervisor.given_up:
+        _log(f"given up on: {', '.join(supervisor.given_up)}")
+        return EXIT_FAILED
     return EXIT_OK
+
+
+def _state_file(args: argparse.Namespace) -> Path | None:
+    """``<--log-dir>/cell_state.json``, else the newest ``logs/*/cell_state.json``."""
+    if args.log_dir:
+        return Path(args.log_dir) / STATE_FILE
+    found = sorted(Path("logs").glob(f"*/{STATE_FILE}"), key=lambda p: p.stat().st_mtime)
+    return found[-1] if found else None
+
+
+def cmd_status(args: argparse.Namespace) -> int:
+    """Print the supervised cell's state; 0 all running, 1 not (or launcher gone), 2 none."""
+    path = _state_file(args)
+    if path is None:
+        _log("no cell state found (logs/*/cell_state.json); give --log-dir")
+        return EXIT_SETUP
+    try:
+        doc = read_state(path)
+    except LaunchError as err:
+        _log(str(err))
+        return EXIT_SETUP
+    alive = bool(doc.get("running")) and launcher_alive(doc)
+    if args.json:
+        print(json.dumps({**doc, "launcher_alive": alive, "state_file": str(path)}))
+    else:
+        print(format_state(doc))
+    all_running = all(c.get("state") == ChildState.RUNNING.value for c in doc["children"])
+    return EXIT_OK if alive and all_running else EXIT_FAILED
 
 
 def execute_job(
@@ -224,6 +310,7 @@ def execute_job(
             ready_timeout=args.ready_timeout,
             reuse=not args.no_reuse,
             log=progress,
+            discovery=discovery(args),
         ) as session,
         recording(bag_path(args), session.group, args.domain_id, log_dir, progress),
     ):
@@ -269,6 +356,13 @@ def cmd_run(args: argparse.Namespace) -> int:
 # -- parser -----------------------------------------------------------------------------------
 
 
+def _seconds(text: str) -> float:
+    value = float(text)
+    if not 0.0 <= value < 1e6:
+        raise argparse.ArgumentTypeError(f"seconds must be in [0, 1e6), got {value}")
+    return value
+
+
 def _positive_int(text: str) -> int:
     value = int(text)
     if value < 1:
@@ -302,6 +396,18 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="FILE",
         help="ROS 2 parameters for the nodes (YAML, see config/cell.yaml); given to every child",
     )
+    common.add_argument(
+        "--discovery-range",
+        choices=DISCOVERY_RANGES,
+        default="LOCALHOST",
+        help="ROS_AUTOMATIC_DISCOVERY_RANGE of the cell (default LOCALHOST; SUBNET: other hosts)",
+    )
+    common.add_argument(
+        "--static-peers",
+        action="append",
+        metavar="ADDR[,ADDR]",
+        help="ROS_STATIC_PEERS: hosts to reach by unicast (repeatable or comma-separated)",
+    )
     add_extra_options(common)
     sub = parser.add_subparsers(dest="command", required=True)
 
@@ -318,7 +424,31 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="PORT",
         help="serve the live cell to Foxglove on ws://127.0.0.1:PORT (default 8765; 0: any)",
     )
+    up.add_argument(
+        "--no-respawn", action="store_true", help="a child that dies stops the cell (exit 1)"
+    )
+    up.add_argument(
+        "--respawn-delay", type=_seconds, default=1.0, help="first restart delay (s, default 1)"
+    )
+    up.add_argument(
+        "--respawn-max-delay",
+        type=_seconds,
+        default=30.0,
+        help="the delay doubles per quick death up to this (s, default 30)",
+    )
+    up.add_argument(
+        "--max-restarts",
+        type=int,
+        default=5,
+        help="give a child up after more deaths than this within --respawn-window (default 5)",
+    )
+    up.add_argument("--respawn-window", type=_seconds, default=120.0, help="(s, default 120)")
     up.set_defaults(func=cmd_up)
+
+    status = sub.add_parser("status", help="the supervised cell's nodes: state, restarts, exits")
+    status.add_argument("--log-dir", help="the cell's log folder (default: the newest in logs/)")
+    status.add_argument("--json", action="store_true", help="the state file's JSON document")
+    status.set_defaults(func=cmd_status)
 
     run = sub.add_parser("run", parents=[common], help="orient a part in repeated trials")
     run.add_argument("--part", required=True, help="part file, or a shipped part's name")
