@@ -288,12 +288,19 @@ class PlanRunner:
         newest = self._port.latest or last
         if newest is not None and newest.snapshot.phase == "fault":
             raise _Stop(FailureReason.FAULT, f"{detail}; {_describe(newest.snapshot)}")
-        age = ""
-        if newest is not None:
-            age = f"; last state {self._clock() - newest.received_at:.1f} s ago"
+        if newest is None:
+            raise _Stop(FailureReason.TIMEOUT, f"{detail}; gripper lost: {_describe(None)}")
+        age = self._clock() - newest.received_at
+        if age > STALE_STATE_S:
+            # the gripper (or its driver, or the link to it) stopped publishing: say so first
+            raise _Stop(
+                FailureReason.TIMEOUT,
+                f"{detail}; gripper lost: no /gripper/state for {age:.1f} s "
+                f"(last one: {_describe(newest.snapshot)})",
+            )
         raise _Stop(
             FailureReason.TIMEOUT,
-            f"{detail}; {_describe(newest.snapshot if newest else None)}{age}",
+            f"{detail}; {_describe(newest.snapshot)}; last state {age:.1f} s ago",
         )
 
 
