@@ -59,7 +59,7 @@ def main() -> int:
         env = {**os.environ, "ORIENT_FAULTS": "full", "ORIENT_FAULTS_REPORT": str(report)}
         start = time.monotonic()
         argv = [sys.executable, "-m", "pytest", "-q", "tests/test_fault_injection.py"]
-        proc = subprocess.run(argv + ["-p", "no:cacheprovider"], cwd=ROOT, env=env, check=False)
+        proc = subprocess.run([*argv, "-p", "no:cacheprovider"], cwd=ROOT, env=env, check=False)
         wall = time.monotonic() - start
         rows = (
             [json.loads(line) for line in report.read_text().splitlines()]
