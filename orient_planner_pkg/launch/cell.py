@@ -128,17 +128,21 @@ def cell_session(
     refuse_running: bool = False,
     log: Callable[[str], None] = lambda _m: None,
     discovery: Discovery = LOCAL_DISCOVERY,
+    link_timeout: float | None = None,
+    discovery_s: float = DISCOVERY_S,
 ) -> Iterator[CellSession]:
     """A ready cell.
 
     With ``reuse`` (or ``refuse_running``) the ROS graph is first searched for the cell's
-    services for up to ``DISCOVERY_S``: if any is there, a cell runs on this domain, and it is
+    services for up to ``discovery_s`` (default ``DISCOVERY_S``; longer for a cell on another
+    host): if any is there, a cell runs on this domain, and it is
     used (``reuse``; waiting up to ``ready_timeout`` for its nodes to be up, managed ones active,
     and its services discovered) or refused (``refuse_running``: a second cell on one domain
     would fight over the gripper topics). Otherwise ``children`` are started now (managed ones
     unconfigured, then driven through configure and activate) and stopped on exit (bounded
     waits). ``discovery`` (default: localhost only) is the discovery of this client and of the
-    children started.
+    children started; ``link_timeout`` that of the client's executions (see
+    :meth:`~orient_planner_pkg.launch.cell_client.CellClient.execute`).
 
     Raises:
         NotReadyError: the cell was not ready within ``ready_timeout`` s.
@@ -149,9 +153,9 @@ def cell_session(
     use_cell_environment(domain_id, discovery)
     services = [s for spec in children for s in spec.services]
     nodes = [(spec.node, spec.managed) for spec in children if spec.node is not None]
-    with CellClient(domain_id) as client:
+    with CellClient(domain_id, link_timeout=link_timeout) as client:
         if reuse or refuse_running:
-            present = client.discover(services, DISCOVERY_S)
+            present = client.discover(services, discovery_s)
             if present and refuse_running:
                 raise LaunchError(
                     f"a cell already runs on ROS_DOMAIN_ID={domain_id} "

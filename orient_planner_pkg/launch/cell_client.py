@@ -48,7 +48,9 @@ from orient_planner_pkg.runtime import (
     subscribe_documents,
     subscription,
 )
+from orient_planner_pkg.runtime.carrier import carrier_response_to
 from orient_planner_pkg.runtime.lifecycle import ACTIVE
+from orient_planner_pkg.runtime.services import wait_future
 
 D = TypeVar("D", bound=Document)
 
@@ -64,7 +66,14 @@ class PoseSample:
 class CellClient:
     """See the module docstring. Use as a context manager (``close()`` on exit)."""
 
-    def __init__(self, domain_id: int, node_name: str = "orient_cell_client") -> None:
+    def __init__(
+        self,
+        domain_id: int,
+        node_name: str = "orient_cell_client",
+        link_timeout: float | None = None,
+    ) -> None:
+        self.link_timeout = link_timeout
+        self._last_state_at: float | None = None
         self._ros = NodeThread(node_name, domain_id=domain_id)
         self.node = self._ros.node
         self._clients: dict[str, ServiceClient] = {}
@@ -73,6 +82,7 @@ class CellClient:
         self._pose: PoseSample | None = None
         self._status_callbacks: list[Callable[[ExecutionStatus], None]] = []
         subscription(self.node, graph.PART_POSE, self._on_pose)
+        subscription(self.node, graph.GRIPPER_STATE, self._on_gripper_state)
         subscribe_documents(
             self.node, graph.EXECUTION_STATUS, ExecutionStatus, self._on_status, on_invalid=_skip
         )
@@ -93,6 +103,14 @@ class CellClient:
         with self._pose_lock:
             self._pose = PoseSample(pose_yaw(msg), time.monotonic())
             self._pose_lock.notify_all()
+
+    def _on_gripper_state(self, _msg: Any) -> None:
+        self._last_state_at = time.monotonic()  # a heartbeat of the cell; never parsed here
+
+    @property
+    def last_gripper_state_at(self) -> float | None:
+        """Monotonic time of the last ``/gripper/state`` message received (None: none yet)."""
+        return self._last_state_at
 
     def _on_status(self, status: ExecutionStatus) -> None:
         for callback in list(self._status_callbacks):
@@ -159,11 +177,56 @@ class CellClient:
         return self.call(graph.RESET, request, SimResetResult, timeout)
 
     def execute(
-        self, plan: PlanResponse, request_id: str | None = None, timeout: float = 300.0
+        self,
+        plan: PlanResponse,
+        request_id: str | None = None,
+        timeout: float = 300.0,
+        link_timeout: float | None = None,
     ) -> ExecuteResult:
-        """Have the executor run ``plan``; bounded by ``timeout`` s."""
+        """Have the executor run ``plan``; bounded by ``timeout`` s.
+
+        With ``link_timeout`` (default: the client's), the call also ends as soon as no
+        ``/gripper/state`` has arrived for that long (the gripper publishes it at 10 Hz or
+        so): the cell or the link to it is gone, and no answer would come (DDS drops a
+        reply whose reader it lost while the link was down).
+
+        Raises:
+            CellCallError: unavailable, no answer within ``timeout`` (code ``timeout``), the
+                cell silent for ``link_timeout`` (code ``link_lost``), an ErrorResponse.
+        """
         request = ExecuteRequest(plan=plan, request_id=request_id)
-        return self.call(graph.EXECUTE, request, ExecuteResult, timeout)
+        link = self.link_timeout if link_timeout is None else link_timeout
+        if link is None:
+            return self.call(graph.EXECUTE, request, ExecuteResult, timeout)
+        client = self.client(graph.EXECUTE)
+        start = time.monotonic()
+        deadline = start + timeout
+        if not client.wait_for_service(min(timeout, link)):
+            raise CellCallError(
+                f"{graph.EXECUTE.name} is not available (waited {min(timeout, link):g} s)",
+                code="service_unavailable",
+            )
+        future = client.send(client.request_message(request))
+        while not wait_future(future, min(0.2, max(0.0, deadline - time.monotonic()))):
+            now = time.monotonic()
+            heard = max(start, self._last_state_at or start)
+            if now - heard > link:
+                client.forget(future)
+                raise CellCallError(
+                    f"{graph.EXECUTE.name}: link lost: no {graph.GRIPPER_STATE.name} from the "
+                    f"cell for {now - heard:.1f} s (link timeout {link:g} s) while executing; "
+                    "the network to the cell or the cell is down",
+                    code="link_lost",
+                )
+            if now >= deadline:
+                client.forget(future)
+                raise CellCallError(
+                    f"{graph.EXECUTE.name} did not answer within {timeout:g} s", code="timeout"
+                )
+        try:
+            return carrier_response_to(future.result(), ExecuteResult)
+        except ContractError as err:
+            raise CellCallError(f"{graph.EXECUTE.name}: {err.code}: {err}", code=err.code) from err
 
     # -- readiness and lifecycle -------------------------------------------------------------
 

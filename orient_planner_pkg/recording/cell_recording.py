@@ -26,7 +26,9 @@ from typing import Any
 
 from orient_msgs_json import graph
 from orient_planner_pkg.launch.process_group import (
+    LOCAL_DISCOVERY,
     ChildSpec,
+    Discovery,
     ProcessGroup,
     executable,
     ros_environment,
@@ -99,12 +101,14 @@ def recording(
     log: Callable[[str], None] = lambda _m: None,
     topics: Sequence[str] = CELL_TOPICS,
     wait_s: float = 15.0,
+    discovery: Discovery = LOCAL_DISCOVERY,
 ) -> Iterator[Path | None]:
     """Make sure ``bag`` is being recorded while the block runs (``None``: no recording).
 
     ``group`` is the session's process group (``None`` when it reused a running cell): if it has
     a recorder child, use it; otherwise start a recorder of its own for the block. Before the
     block, wait up to ``wait_s`` s until the recorder subscribes to ``topics`` (0: do not wait).
+    ``discovery`` is that of a recorder started here.
     """
     if bag is None:
         yield None
@@ -114,7 +118,9 @@ def recording(
     if group is not None and any(s.name == RECORDER_CHILD for s in group.specs):
         log_path = group.log_path(RECORDER_CHILD)
     else:
-        own = ProcessGroup([recorder_child(path)], log_dir, ros_environment(domain_id))
+        own = ProcessGroup(
+            [recorder_child(path)], log_dir, ros_environment(domain_id, None, discovery)
+        )
         own.start()
         log_path = own.log_path(RECORDER_CHILD)
     try:

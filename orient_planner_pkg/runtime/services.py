@@ -278,6 +278,10 @@ class ServiceClient:
         """Send a request message without waiting; the future holds the response message."""
         return self._client.call_async(request)
 
+    def forget(self, future: Future) -> None:
+        """Drop a request sent with :meth:`send` that will not be waited for any longer."""
+        self._client.remove_pending_request(future)
+
     def call_message(self, request: Any, timeout: float) -> Any:
         """Send ``request`` and wait for the response message, at most ``timeout`` s in all
         (discovery included).

@@ -37,6 +37,7 @@ from typing import Any
 
 from orient_msgs_json import Action, OrientCellError, UnknownActionError, graph
 from orient_planner_pkg.launch.cell import (
+    DISCOVERY_S,
     cell_session,
     default_children,
     default_log_dir,
@@ -311,8 +312,17 @@ def execute_job(
             reuse=not args.no_reuse,
             log=progress,
             discovery=discovery(args),
+            link_timeout=args.link_timeout or None,
+            discovery_s=args.discovery_wait,
         ) as session,
-        recording(bag_path(args), session.group, args.domain_id, log_dir, progress),
+        recording(
+            bag_path(args),
+            session.group,
+            args.domain_id,
+            log_dir,
+            progress,
+            discovery=discovery(args),
+        ),
     ):
         plan = session.client.plan(part, action)
         angles = ", ".join(f"{a:.4f}" for a in plan.jaw_angles)
@@ -458,6 +468,18 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--json", action="store_true", help="one JSON document on stdout")
     run.add_argument(
         "--no-reuse", action="store_true", help="always start a cell, even if one answers"
+    )
+    run.add_argument(
+        "--discovery-wait",
+        type=_seconds,
+        default=DISCOVERY_S,
+        help=f"look this long for a running cell before starting one (s, default {DISCOVERY_S:g})",
+    )
+    run.add_argument(
+        "--link-timeout",
+        type=_seconds,
+        default=10.0,
+        help="an execution fails (link_lost) once the cell is silent this long (s; 0: never)",
     )
     run.set_defaults(func=cmd_run)
     return parser
