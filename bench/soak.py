@@ -65,9 +65,10 @@ CALL_TIMEOUT_S = 30.0
 SKIP = "_service_event$"
 
 
-def _flood(domain_id: int, requests: int, out: str) -> None:
+def _flood(domain_id: int, requests: int, out: str, deadline: float) -> None:
     """The planner flood, in its own process (own rclpy context): ``requests`` calls, one in
-    flight; latencies (ms, in call order) and failures into the JSON file ``out``."""
+    flight, or as many as fit before ``deadline`` (epoch s); latencies (ms, in call order) and
+    failures into the JSON file ``out``."""
     use_cell_environment(domain_id)
     parts = [(resolve_part(name), action) for name, action in REQUEST_MIX]
     latencies: list[float] = []
@@ -75,6 +76,8 @@ def _flood(domain_id: int, requests: int, out: str) -> None:
     with CellClient(domain_id, node_name="soak_flood") as client:
         client.discover(["/orient_planner/plan"], 30.0)
         for i in range(requests):
+            if time.time() >= deadline:
+                break
             part, action = parts[i % len(parts)]
             t0 = time.perf_counter()
             try:
@@ -184,6 +187,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--domain-id", type=int, help="default: a domain no other node uses")
     parser.add_argument("--out", type=Path, default=RESULTS / "soak.json")
     parser.add_argument(
+        "--max-minutes",
+        type=float,
+        default=0.0,
+        help="stop both loads after this long and report what ran (0: no limit)",
+    )
+    parser.add_argument(
         "--no-bag", action="store_true", help="no recorder (default: one records the cell topics)"
     )
     args = parser.parse_args(argv)
@@ -197,9 +206,11 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     flood_out = args.out.with_suffix(".flood.json")
     start = time.monotonic()
+    deadline = time.time() + args.max_minutes * 60 if args.max_minutes > 0 else float("inf")
     exec_walls: list[float] = []
     failed_exec: list[str] = []
     misses = 0
+    attempted = 0
     log_dir = default_log_dir()
     # the recorder records every cell topic, but not the flood's service events (200,000 of
     # them would make a bag of hundreds of MB)
@@ -212,7 +223,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         sampler = RssSampler(pids, args.rss_period)
         sampler.start()
         flood = mp.get_context("spawn").Process(
-            target=_flood, args=(args.domain_id, args.requests, str(flood_out)), daemon=True
+            target=_flood,
+            args=(args.domain_id, args.requests, str(flood_out), deadline),
+            daemon=True,
         )
         flood.start()
         plans = {
@@ -220,6 +233,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             for name, action in EXECUTION_MIX
         }
         for i in range(args.executions):
+            if time.time() >= deadline:
+                break
+            attempted += 1
             key = EXECUTION_MIX[i % len(EXECUTION_MIX)]
             part, plan = plans[key]
             try:
@@ -244,8 +260,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     if flood_result is None:
         raise SystemExit(f"the planner flood wrote no result (exit code {flood.exitcode})")
     result: dict[str, Any] = {
-        "executions": args.executions,
-        "requests": args.requests,
+        "executions": attempted,
+        "requests": len(flood_result["latencies_ms"]),
+        "asked": {"executions": args.executions, "requests": args.requests},
+        "max_minutes": args.max_minutes,
         "wall_s": wall,
         "failures": {
             "executions": len(failed_exec),
@@ -264,6 +282,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     }
     args.out.write_text(json.dumps(result, indent=1))
     table = _table(result)
+    if result["executions"] < args.executions or result["requests"] < args.requests:
+        table += (
+            f" Asked for {args.executions} executions and {args.requests:,} requests; stopped "
+            f"by --max-minutes {args.max_minutes:g}."
+        )
     args.out.with_suffix(".md").write_text(table + "\n")
     flood_out.unlink(missing_ok=True)
     print(table)
