@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: venv test lint demo bench clean
+.PHONY: venv test lint demo bench faults soak clean
 
 venv: $(STAMP)
 
@@ -32,6 +32,13 @@ bench: $(STAMP)
 	$(BIN)/python bench/service.py
 	$(BIN)/python bench/cell.py
 	$(BIN)/python bench/recorder.py
+
+# long campaigns (not in make test): all 20 node x phase faults; the soak (see bench/soak.py)
+faults: $(STAMP)
+	nice $(BIN)/python bench/faults.py
+
+soak: $(STAMP)
+	nice $(BIN)/python bench/soak.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info

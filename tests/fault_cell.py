@@ -60,8 +60,8 @@ cell_recorder:
 @dataclass(frozen=True)
 class FaultOutcome:
     """What one injected fault did: the execution's answer (``result``: the ExecuteResult's
-    dict, or None) or the client's error, how long after the kill it came, how long the
-    supervisor took to restart the node, and the recovery plan's result."""
+    dict, or None) or the client's error, how long after the kill it came, how long after the
+    kill the supervisor started the node again, and the recovery plan's result."""
 
     node: str
     phase: str
@@ -168,7 +168,7 @@ class FaultCell:
         before = self.state()[node]["restarts"]
         if phase == "idle":
             self.kill(node)
-            killed_at = time.monotonic()
+            killed_at, killed_wall = time.monotonic(), time.time()
             thread, out = self.execute_async(call_timeout)
         else:
             start = time.monotonic()
@@ -177,12 +177,12 @@ class FaultCell:
                 thread.join(call_timeout)
                 raise AssertionError(f"the gripper never showed phase {phase}: {out}")
             self.kill(node)
-            killed_at = time.monotonic()
+            killed_at, killed_wall = time.monotonic(), time.time()
         thread.join(call_timeout + 10.0)
         if thread.is_alive():
             raise AssertionError(f"no answer within {call_timeout + 10.0} s of the kill")
         wait_for(lambda: self.state()[node]["restarts"] > before, 60.0)
-        restarted = time.monotonic() - killed_at
+        restarted = float(self.state()[node]["started_at"]) - killed_wall
         self.wait_healthy(90.0)
         recovery = self.recover(seed + 1)
         return FaultOutcome(

@@ -43,9 +43,11 @@ CASES = (
     [(n, p) for n in NODES for p in PHASES] if os.environ.get("ORIENT_FAULTS") == "full" else QUICK
 )
 #: the controller's bound on one execution call (a plan takes ~6 s on this cell)
-CALL_TIMEOUT_S = 30.0
+CALL_TIMEOUT_S = 40.0
 #: scheduling slack on this shared machine, beyond a timeout
 SLACK_S = 5.0
+#: how long Fast DDS takes to drop a killed participant (its default lease duration, s)
+DDS_LEASE_S = 20.0
 
 
 @pytest.fixture(scope="module")
@@ -88,8 +90,10 @@ def test_a_node_killed_in_a_phase_is_reported_and_restarted_and_the_next_plan_ru
             and any(c in result["message"] for c in ("gripper lost", "no fresh gripper state"))
         ), result
     elif node == "executor" and phase != "idle":
-        # the controller's call is bounded: no answer from a dead executor
-        assert result is None and error is not None and "did not answer" in error, outcome
+        # the controller notices that the executor that took the call left the graph (when
+        # its DDS lease, 20 s, runs out), even though a new executor is up by then
+        assert result is None and error is not None and "executor lost" in error, outcome
+        assert outcome.answered_after_s < DDS_LEASE_S + SLACK_S
     elif node == "executor":  # killed before the call: unanswered, or answered by the new one
         assert error is not None or (result is not None and result["ok"]), outcome
     else:  # planner, recorder: a given plan needs neither

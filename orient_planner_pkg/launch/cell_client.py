@@ -185,48 +185,67 @@ class CellClient:
     ) -> ExecuteResult:
         """Have the executor run ``plan``; bounded by ``timeout`` s.
 
-        With ``link_timeout`` (default: the client's), the call also ends as soon as no
-        ``/gripper/state`` has arrived for that long (the gripper publishes it at 10 Hz or
-        so): the cell or the link to it is gone, and no answer would come (DDS drops a
-        reply whose reader it lost while the link was down).
+        The call ends early when the answer cannot come any more:
+
+        - the executor that took the request is gone from the ROS graph (its
+          ``/gripper_executor/status`` publisher dropped; DDS notices a killed process when its
+          lease runs out, 20 s here): code ``executor_lost``, even if a restarted executor is
+          already up (it knows nothing of this request);
+        - with ``link_timeout`` (default: the client's), no ``/gripper/state`` has arrived for
+          that long (the gripper publishes it at 10 Hz or so): the cell or the link to it is
+          down, and DDS drops a reply whose reader it lost meanwhile: code ``link_lost``.
 
         Raises:
-            CellCallError: unavailable, no answer within ``timeout`` (code ``timeout``), the
-                cell silent for ``link_timeout`` (code ``link_lost``), an ErrorResponse.
+            CellCallError: unavailable, no answer within ``timeout`` (code ``timeout``),
+                ``executor_lost``, ``link_lost``, an ErrorResponse.
         """
         request = ExecuteRequest(plan=plan, request_id=request_id)
         link = self.link_timeout if link_timeout is None else link_timeout
-        if link is None:
-            return self.call(graph.EXECUTE, request, ExecuteResult, timeout)
         client = self.client(graph.EXECUTE)
         start = time.monotonic()
         deadline = start + timeout
-        if not client.wait_for_service(min(timeout, link)):
+        wait = timeout if link is None else min(timeout, link)
+        if not client.wait_for_service(wait):
             raise CellCallError(
-                f"{graph.EXECUTE.name} is not available (waited {min(timeout, link):g} s)",
+                f"{graph.EXECUTE.name} is not available (waited {wait:g} s)",
                 code="service_unavailable",
             )
+        executors = self._status_publishers()
         future = client.send(client.request_message(request))
+        next_check = start + 1.0
         while not wait_future(future, min(0.2, max(0.0, deadline - time.monotonic()))):
             now = time.monotonic()
             heard = max(start, self._last_state_at or start)
-            if now - heard > link:
-                client.forget(future)
-                raise CellCallError(
-                    f"{graph.EXECUTE.name}: link lost: no {graph.GRIPPER_STATE.name} from the "
-                    f"cell for {now - heard:.1f} s (link timeout {link:g} s) while executing; "
-                    "the network to the cell or the cell is down",
-                    code="link_lost",
+            problem: tuple[str, str] | None = None
+            if link is not None and now - heard > link:
+                problem = (
+                    "link_lost",
+                    f"link lost: no {graph.GRIPPER_STATE.name} from the cell for "
+                    f"{now - heard:.1f} s (link timeout {link:g} s) while executing; the "
+                    "network to the cell or the cell is down",
                 )
-            if now >= deadline:
+            elif now >= next_check:
+                next_check = now + 1.0
+                if executors and not executors & self._status_publishers():
+                    problem = (
+                        "executor_lost",
+                        f"executor lost: the {graph.EXECUTOR_NODE} that took the request left "
+                        f"the ROS graph {now - start:.1f} s into the execution",
+                    )
+            if problem is None and now >= deadline:
+                problem = ("timeout", f"did not answer within {timeout:g} s")
+            if problem is not None:
                 client.forget(future)
-                raise CellCallError(
-                    f"{graph.EXECUTE.name} did not answer within {timeout:g} s", code="timeout"
-                )
+                raise CellCallError(f"{graph.EXECUTE.name}: {problem[1]}", code=problem[0])
         try:
             return carrier_response_to(future.result(), ExecuteResult)
         except ContractError as err:
             raise CellCallError(f"{graph.EXECUTE.name}: {err.code}: {err}", code=err.code) from err
+
+    def _status_publishers(self) -> set[bytes]:
+        """GIDs of the publishers of ``/gripper_executor/status`` (one per executor)."""
+        infos = self.node.get_publishers_info_by_topic(graph.EXECUTION_STATUS.name)
+        return {bytes(i.endpoint_gid) for i in infos}
 
     # -- readiness and lifecycle -------------------------------------------------------------
 
