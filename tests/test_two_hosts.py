@@ -92,9 +92,11 @@ def test_a_controller_on_another_host_runs_plans_and_a_cut_link_fails_naming_the
                     run.kill()
                     run.wait(10)
         stderr = err_path.read_text()
+        print(stderr)  # (shown with -s: the README quotes it)
         assert code == 2, stderr
         assert "link lost" in stderr and "/gripper/state" in stderr, stderr
         assert failed_after < LINK_TIMEOUT_S + 30.0  # link timeout, then a bounded shutdown
+        print(f"failed {failed_after:.1f} s after the cut")
 
         # 3. the link back: the next run lands
         hosts.link_up()
