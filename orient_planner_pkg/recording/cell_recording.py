@@ -26,11 +26,14 @@ from typing import Any
 
 from orient_msgs_json import graph
 from orient_planner_pkg.launch.process_group import (
+    LOCAL_DISCOVERY,
     ChildSpec,
+    Discovery,
     ProcessGroup,
     executable,
     ros_environment,
 )
+from orient_planner_pkg.recording.pieces import restart_piece
 
 RECORDER_CHILD = "recorder"
 #: topics whose subscription :func:`recording` waits for before the job starts (DDS discovery
@@ -53,7 +56,18 @@ def recorder_child(output: Path | str, python: str = sys.executable, **params: A
     argv += ["--ros-args", "-p", f"output:={output}"]
     for key, value in params.items():
         argv += ["-p", f"{key}:={value}"]
-    return ChildSpec(RECORDER_CHILD, tuple(argv))
+    return ChildSpec(RECORDER_CHILD, tuple(argv), restart_argv=next_piece_argv)
+
+
+def next_piece_argv(argv: tuple[str, ...], k: int) -> tuple[str, ...]:
+    """``argv`` of a recorder child with its ``output:=PATH`` replaced by restart ``k``'s piece
+    (``<stem>.restart<k>.mcap``): a restarted recorder goes on in a new file of its recording
+    and leaves its predecessor's file as it was."""
+    out = list(argv)
+    for i, arg in enumerate(out):
+        if arg.startswith("output:="):
+            out[i] = f"output:={restart_piece(arg.removeprefix('output:='), k)}"
+    return tuple(out)
 
 
 def wait_until_recording(
@@ -87,12 +101,14 @@ def recording(
     log: Callable[[str], None] = lambda _m: None,
     topics: Sequence[str] = CELL_TOPICS,
     wait_s: float = 15.0,
+    discovery: Discovery = LOCAL_DISCOVERY,
 ) -> Iterator[Path | None]:
     """Make sure ``bag`` is being recorded while the block runs (``None``: no recording).
 
     ``group`` is the session's process group (``None`` when it reused a running cell): if it has
     a recorder child, use it; otherwise start a recorder of its own for the block. Before the
     block, wait up to ``wait_s`` s until the recorder subscribes to ``topics`` (0: do not wait).
+    ``discovery`` is that of a recorder started here.
     """
     if bag is None:
         yield None
@@ -102,7 +118,9 @@ def recording(
     if group is not None and any(s.name == RECORDER_CHILD for s in group.specs):
         log_path = group.log_path(RECORDER_CHILD)
     else:
-        own = ProcessGroup([recorder_child(path)], log_dir, ros_environment(domain_id))
+        own = ProcessGroup(
+            [recorder_child(path)], log_dir, ros_environment(domain_id, None, discovery)
+        )
         own.start()
         log_path = own.log_path(RECORDER_CHILD)
     try:
