@@ -43,6 +43,9 @@ POSE_TIMEOUT_S = 5.0
 #: (the simulator's own ``tilt_limit`` default)
 TIPPED_TILT_RAD = 0.17
 
+#: codes of a failed execute call that end the job rather than the trial: the cell is gone
+CELL_LOST_CODES = frozenset({"link_lost", "executor_lost", "service_unavailable"})
+
 MissCause = Literal["off_prediction", "tipped", "left_jaws", "timeout", "other"]
 MISS_CAUSES: tuple[MissCause, ...] = get_args(MissCause)
 #: gripper fault codes (GripperState.fault) and the miss cause each one is
@@ -182,12 +185,13 @@ def run_trials(
     progress: Callable[[int, int, TrialRecord], None] = lambda _i, _n, _r: None,
 ) -> tuple[TrialRecord, ...]:
     """``trials`` trials, trial ``i`` (0-based) reset with seed ``seed + i``. A trial that
-    fails (a fault, a timeout, even a failed call to the executor) is recorded with its cause
-    and the next one runs: its reset clears the fault.
+    fails (a fault, a timeout, a call to the executor that timed out or was refused) is
+    recorded with its cause and the next one runs: its reset clears the fault.
 
     Raises:
-        CellCallError: a reset failed, or the simulator sent no pose after an execution (the
-            cell itself is in trouble).
+        CellCallError: a reset failed, the executor or the link to the cell was lost
+            (:data:`CELL_LOST_CODES`), or the simulator sent no pose after an execution: the
+            cell itself is in trouble.
     """
     predicted = plan.final_orientations
     records = []
@@ -200,6 +204,8 @@ def run_trials(
         try:
             result = cell.execute(plan, request_id=f"trial-{i + 1}")
         except CellCallError as err:
+            if err.code in CELL_LOST_CODES:
+                raise  # not this trial's trouble: the cell (or the link to it) is gone
             call_error = err
         finished = time.monotonic()
         pose = cell.pose_after(finished, POSE_TIMEOUT_S)

@@ -137,3 +137,34 @@ def test_the_help_documents_every_exit_code() -> None:
     for line in ("0    run: every trial", "1    run: some trial missed", "2    bad input",
                  "4    the cell could not start", "130  interrupted"):  # fmt: skip
         assert line in text, text
+
+
+def test_a_lost_cell_ends_the_job_while_a_timed_out_call_costs_one_trial() -> None:
+    from orient_msgs_json import Part, SimResetResult
+    from orient_planner_pkg.launch.cell_client import PoseSample
+    from orient_planner_pkg.launch.trials import CELL_LOST_CODES, run_trials
+
+    class Cell:
+        """A cell whose executor call fails with ``code`` on the first trial only."""
+
+        def __init__(self, code: str) -> None:
+            self.code, self.calls = code, 0
+
+        def reset(self, part: Part, *, seed: int | None = None) -> SimResetResult:
+            return SimResetResult(0.1, (0.0, 0.0), "r")
+
+        def execute(self, plan: PlanResponse, request_id: str | None = None) -> ExecuteResult:
+            self.calls += 1
+            if self.calls == 1:
+                raise CellCallError("execute failed", code=self.code)
+            return _result(True)
+
+        def pose_after(self, since: float, timeout: float) -> PoseSample:
+            return PoseSample(PLAN.final_orientations[0], since + 0.01)
+
+    part = Part(tuple(RECT))
+    records = run_trials(Cell("timeout"), part, PLAN, 2, 0)
+    assert [r.cause for r in records] == ["timeout", None]
+    for code in sorted(CELL_LOST_CODES):
+        with pytest.raises(CellCallError):
+            run_trials(Cell(code), part, PLAN, 2, 0)
