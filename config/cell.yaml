@@ -73,9 +73,9 @@ feeder_sim:
     jaw_friction: 0.0
     # part-table friction coefficient; 0.05..1.5
     table_friction: 0.4
-    # part height when its document gives none [m]; 0.0005..0.1
+    # extrusion height of the part [m]; 0.0002..0.1
     part_thickness: 0.01
-    # density when the part gives no mass [kg/m^3]; 10.0..20000.0
+    # density of the part [kg/m^3]; 10.0..20000.0
     part_density: 1200.0
     # length of each jaw along its face [m]; 0.05..2.0
     jaw_length: 0.4
