@@ -73,7 +73,7 @@ feeder_sim:
     jaw_friction: 0.0
     # part-table friction coefficient; 0.05..1.5
     table_friction: 0.4
-    # extrusion height of the part [m]; 0.0002..0.1
+    # extrusion height of the part [m]; 0.001..0.1
     part_thickness: 0.01
     # density of the part [kg/m^3]; 10.0..20000.0
     part_density: 1200.0

@@ -43,7 +43,7 @@ PARAMETERS: tuple[ParamSpec, ...] = (
     ParamSpec("rotate_speed", 2.0, 0.05, 20.0, "rad/s", "gripper rotation speed"),
     ParamSpec("jaw_friction", 0.0, 0.0, 1.0, "", "part-jaw friction coefficient"),
     ParamSpec("table_friction", 0.4, 0.05, 1.5, "", "part-table friction coefficient"),
-    ParamSpec("part_thickness", 0.01, 0.0002, 0.1, "m", "extrusion height of the part"),
+    ParamSpec("part_thickness", 0.01, 0.001, 0.1, "m", "extrusion height of the part"),
     ParamSpec("part_density", 1200.0, 10.0, 20000.0, "kg/m^3", "density of the part"),
     ParamSpec("jaw_length", 0.4, 0.05, 2.0, "m", "length of each jaw along its face"),
     ParamSpec("jaw_clearance", 0.01, 0.001, 0.2, "m", "free space beside the part, jaws open"),
