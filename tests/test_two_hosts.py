@@ -93,7 +93,7 @@ def test_a_controller_on_another_host_runs_plans_and_a_cut_link_fails_naming_the
                     run.wait(10)
         stderr = err_path.read_text()
         print(stderr)  # (shown with -s: the README quotes it)
-        assert code == 2, stderr
+        assert code == 4, stderr  # the cell stopped answering during the job
         assert "link lost" in stderr and "/gripper/state" in stderr, stderr
         assert failed_after < LINK_TIMEOUT_S + 30.0  # link timeout, then a bounded shutdown
         print(f"failed {failed_after:.1f} s after the cut")
