@@ -1,9 +1,10 @@
 """orient-cell's protocol package: everything two parts of the cell must agree on, and no ROS.
 
 - the documents (:mod:`.planning`, :mod:`.execution`, :mod:`.gripper`, :mod:`.sim`, :mod:`.part`,
-  and :mod:`.plan`, the one plan type the planning core and PlanResponse share): frozen
-  dataclasses with ``from_json``/``from_dict``/``to_json``/``to_dict``, validated against the
-  JSON Schemas in ``orient_msgs_json/schemas/`` (draft 2020-12, the single source of truth);
+  :mod:`.settings` and :mod:`.plan`, the one plan type the planning core and PlanResponse
+  share): frozen dataclasses with ``from_json``/``from_dict``/``to_json``/``to_dict``,
+  validated against the JSON Schemas in ``orient_msgs_json/schemas/`` (draft 2020-12, the
+  single source of truth);
 - the vocabulary (:mod:`.enums`): actions, gripper ops and phases, execution phases, and the
   tables between them;
 - the ROS graph (:mod:`.graph`): node, topic and service names with their types, and their QoS
@@ -48,6 +49,7 @@ from .part import METRES_PER_UNIT, Part, Point, Units
 from .plan import Plan, Robustness, SIntervalReport, Step, Tolerance
 from .planning import ErrorResponse, PlanRequest, PlanResponse
 from .schema import SCHEMA_NAMES, SCHEMA_VERSION, load_schema, parse_json, schema_text
+from .settings import NodeSettings, ParameterValue
 from .sim import SimResetRequest, SimResetResult
 
 DOCUMENT_TYPES: tuple[type[Document], ...] = (
@@ -61,6 +63,7 @@ DOCUMENT_TYPES: tuple[type[Document], ...] = (
     GripperState,
     SimResetRequest,
     SimResetResult,
+    NodeSettings,
 )
 
 __all__ = [
@@ -92,9 +95,11 @@ __all__ = [
     "GripperState",
     "InvalidDocumentError",
     "InvalidJsonError",
+    "NodeSettings",
     "NonFiniteNumberError",
     "NumberTooLargeError",
     "OrientCellError",
+    "ParameterValue",
     "Part",
     "Plan",
     "PlanRequest",

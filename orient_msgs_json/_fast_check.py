@@ -120,7 +120,7 @@ class Compiler:
                 continue  # compiled with "items"
             checks.append(self._keyword(schema, key, value, base))
         if "additionalProperties" in schema and "properties" not in schema:
-            raise Unsupported("additionalProperties without properties")
+            checks.append(self._properties(schema, base))
         return _all_of(checks)
 
     def _keyword(self, schema: Mapping[str, Any], key: str, value: Any, base: str) -> Check:
@@ -165,21 +165,15 @@ class Compiler:
         return check
 
     def _properties(self, schema: Mapping[str, Any], base: str) -> Check:
-        props = {k: self._compile(v, base) for k, v in schema["properties"].items()}
-        extra = schema.get("additionalProperties", True)
-        if extra is not True and extra is not False:
-            raise Unsupported("additionalProperties with a schema")
-        closed = extra is False
+        props = {k: self._compile(v, base) for k, v in schema.get("properties", {}).items()}
+        extra = self._compile(schema.get("additionalProperties", True), base)
 
         def check(x: Any) -> bool:
             if not _is_object(x):
                 return True
             for k, v in x.items():
                 prop = props.get(k)
-                if prop is None:
-                    if closed:
-                        return False
-                elif not prop(v):
+                if not (extra(v) if prop is None else prop(v)):
                     return False
             return True
 

@@ -111,6 +111,20 @@ def service_event_topic(service: str | ServiceSpec) -> str:
     return name.rstrip("/") + SERVICE_EVENT_SUFFIX
 
 
+#: the last part of every node's settings topic, ``/<node>/settings`` (a NodeSettings document)
+SETTINGS_SUFFIX = "/settings"
+
+
+def settings_topic(node: str) -> TopicSpec:
+    """The latched topic on which node ``node`` (a name, or a fully qualified ``/ns/name``)
+    publishes its parameters: ``/<node>/settings``, String (NodeSettings), transient local."""
+    return TopicSpec("/" + node.strip("/") + SETTINGS_SUFFIX, STRING, qos.LATCHED, qos.LATCHED)
+
+
+#: where the simulator's settings are (what re-simulating a bag starts its simulator with)
+SIMULATOR_SETTINGS = settings_topic(SIMULATOR_NODE)
+
+
 def node_service(node: str, service: str) -> str:
     """A node's own service, e.g. ``node_service("feeder_sim", "change_state")``."""
     return f"/{node}/{service}"

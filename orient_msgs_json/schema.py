@@ -44,6 +44,7 @@ SCHEMA_NAMES = (
     "gripper_state",
     "sim_reset_request",
     "sim_reset_result",
+    "node_settings",
 )
 
 

@@ -3,7 +3,9 @@
 A pybullet world behind the gripper's topics (m, rad, world frame ``frame_id``): subscribes
 ``/gripper/jaw_angle_cmd`` and ``/gripper/command``; publishes ``/gripper/state`` on every change
 and at ``state_rate``, ``/gripper/joint_states``, ``/part/pose`` (ground truth) and
-``/cell/markers`` at ``publish_rate``; serves ``/feeder_sim/reset``. The command/state contract is
+``/cell/markers`` at ``publish_rate`` and once more at every action's end (right after the state
+that acknowledges it); serves ``/feeder_sim/reset`` (introspected, so placements are in a bag)
+and latches its parameters on ``/feeder_sim/settings``. The command/state contract is
 :class:`~orient_sim_pkg.controller.CellController`'s; the settings are :mod:`.node_settings`.
 
 Lifecycle: configure builds the world and places ``initial_part`` (yaw and position from
@@ -22,6 +24,7 @@ from rclpy.publisher import Publisher
 from rclpy.timer import Timer
 
 from orient_msgs_json import (
+    RUNNING_PHASE,
     ContractError,
     GripperCommand,
     GripperState,
@@ -35,6 +38,9 @@ from . import ros_conversions as conv
 from .backend import Fault
 from .controller import CellController
 from .node_settings import RESET_POINTERS, SETTINGS, feeder_sim, initial_part, physics_settings
+
+#: phases of a running action (the world is published at every other new state)
+_MOVING = frozenset({*RUNNING_PHASE.values(), "rotating"})
 
 
 @dataclass(frozen=True)
@@ -52,8 +58,10 @@ class FeederSimNode(rt.ManagedNode):
     def __init__(self) -> None:
         super().__init__(graph.SIMULATOR_NODE)
         self.values = rt.declare_settings(self, SETTINGS)
+        rt.latch_settings(self)  # what a re-simulation of a bag starts from
         self._cell: _Cell | None = None
         self._timers: list[Timer] = []
+        self._settled: tuple[object, ...] | None = None
 
     def configure(self) -> None:
         v = self.values = rt.read_settings(self, SETTINGS)
@@ -78,7 +86,7 @@ class FeederSimNode(rt.ManagedNode):
         self.keep(rt.subscribe_documents(self, *commands, on_invalid=on_bad, max_bytes=4096))
         reset = rt.serve_documents(
             self, graph.RESET, SimResetRequest, self._on_reset, max_bytes=1_000_000,
-            pointers=RESET_POINTERS, workers=self._cell.resets,
+            pointers=RESET_POINTERS, workers=self._cell.resets, introspection=True,
         )  # fmt: skip
         self.keep(reset)
         self.get_logger().info(f"feeder_sim ready: {conv.placement_text(placed)}")
@@ -103,6 +111,12 @@ class FeederSimNode(rt.ManagedNode):
     def _publish_state(self, pub: Publisher, state: GripperState) -> None:
         if self.is_active:
             rt.publish_document(pub, state)
+            settled = (state.seq, state.phase, state.jaw_angle_target, state.fault)
+            if state.phase not in _MOVING and settled != self._settled:
+                # the pose an action ended with, right after the state that acknowledges it
+                # (a bag then holds the part yaw after every action, for re-simulation)
+                self._settled = settled
+                self._tick_world()
 
     # -- commands (only while active: see ManagedNode.when_active) ---------------------------
 

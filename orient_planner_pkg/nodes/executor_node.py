@@ -35,6 +35,7 @@ from orient_planner_pkg.runtime import (
     ManagedNode,
     ServiceClient,
     declare_settings,
+    latch_settings,
     publish_document,
     publisher,
     read_settings,
@@ -61,6 +62,7 @@ class ExecutorNode(ManagedNode):
     def __init__(self) -> None:
         super().__init__(graph.EXECUTOR_NODE)
         declare_settings(self, SETTINGS)
+        latch_settings(self)
         self._cancel = CancelToken()
         self._busy = threading.Lock()
         self._wiring: _Wiring | None = None
@@ -75,7 +77,7 @@ class ExecutorNode(ManagedNode):
             ThreadPoolExecutor(1, thread_name_prefix="gripper_executor-run"),
         )
         execute = (graph.EXECUTE, ExecuteRequest, self._on_execute)
-        self.keep(serve_documents(self, *execute, max_bytes=MAX_REQUEST_BYTES))
+        self.keep(serve_documents(self, *execute, max_bytes=MAX_REQUEST_BYTES, introspection=True))
         self.keep(serve_messages(self, graph.CANCEL, self._on_cancel))
         self.get_logger().info("gripper_executor ready")
 

@@ -36,6 +36,7 @@ from orient_planner_pkg.ros_conversions import hull_outline_msg
 from orient_planner_pkg.runtime import (
     Outcome,
     declare_settings,
+    latch_settings,
     publisher,
     read_settings,
     run_node,
@@ -53,6 +54,7 @@ class PlannerNode(Node):
         self.settings = settings_as(PlannerSettings, declare_settings(self, SETTINGS))
         self.threads = int(declare_settings(self, [THREADS])["planning_threads"])
         self.add_post_set_parameters_callback(self._reread)
+        latch_settings(self)
         self._reporter = ThreadPoolExecutor(1, thread_name_prefix="orient_planner-report")
         self._last_plan = publisher(self, graph.LAST_PLAN)
         self._outline = publisher(self, graph.PART_OUTLINE)

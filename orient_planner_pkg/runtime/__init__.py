@@ -6,7 +6,8 @@
   an ErrorResponse) and bounded service calls;
 - :mod:`.topics`: publishers and subscriptions from the protocol's graph table, documents on
   topics;
-- :mod:`.parameters`: parameters declared from one settings table;
+- :mod:`.parameters`: parameters declared from one settings table; :mod:`.settings_topic`:
+  every node's parameters latched on ``/<node>/settings``;
 - :mod:`.lifecycle`: managed nodes and a client of their lifecycle services;
 - :mod:`.log`: a node's log lines, callable from anywhere (rclpy's logger is not);
 - :mod:`.carrier`, :mod:`.qos`, :mod:`.interfaces`: documents in ROS messages, the protocol's
@@ -22,6 +23,7 @@ from .log import NodeLog
 from .parameters import Setting, declare_settings, read_settings, settings_as
 from .process import NodeThread, run_node
 from .services import Outcome, ServiceClient, serve_documents, serve_messages
+from .settings_topic import latch_settings
 from .topics import publish_document, publisher, subscribe_documents, subscription
 
 __all__ = [
@@ -38,6 +40,7 @@ __all__ = [
     "SettingError",
     "StartupError",
     "declare_settings",
+    "latch_settings",
     "publish_document",
     "publisher",
     "read_settings",

@@ -11,6 +11,15 @@ Exit 0 when done.
 planner again and reports, request by request, whether today's response equals the recorded one
 (timing fields ignored, numbers to 1e-9 relative). Exit 0 all same, 1 some differ, 2 no planner or
 unreadable bag.
+
+``orient-replay BAG --resimulate [--trial K] [--set NAME=VALUE ...] [--json] [--plot FILE.png]``
+re-runs recorded trials on a fresh headless simulator (no ROS graph) with the recorded settings
+(``--set`` changes some), the recorded placement and the recorded commands, each waited for
+until the simulator acknowledges it, and names per trial the first action where re-simulation
+and recording part (``--yaw-threshold-deg``, ``--gap-threshold-mm``). A bag without
+``/part/pose`` (hardware) needs ``--initial-yaw DEG`` or ``--sweep N``. Exit 0 when every trial
+re-simulated without a divergence, 1 when some diverged, 2 for bad input (a bag without what is
+needed, no such trial, an unknown setting).
 """
 
 from __future__ import annotations
@@ -26,9 +35,8 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from orient_msgs_json import graph
+from orient_msgs_json import OrientCellError, graph
 from orient_planner_pkg.recording.bag_reader import Bag, Decoders, read_bag
-from orient_planner_pkg.recording.errors import RecordingError
 from orient_planner_pkg.recording.plan_compare import compare_responses
 from orient_planner_pkg.recording.replay_plan import busiest_window, schedule
 from orient_planner_pkg.recording.service_calls import carrier_calls, is_readiness_probe
@@ -55,8 +63,65 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--requests", action="store_true", help="re-send recorded plan requests")
     ap.add_argument("--service", default=graph.PLAN.name, help="service for --requests")
     ap.add_argument("--timeout-s", type=float, default=30.0, help="per request (--requests)")
-    ap.add_argument("--json", action="store_true", help="--requests: print a JSON report")
+    ap.add_argument("--json", action="store_true", help="print one JSON report")
+    sim = ap.add_argument_group("re-simulation (--resimulate)")
+    sim.add_argument("--resimulate", action="store_true", help="re-simulate recorded trials")
+    sim.add_argument("--trial", type=int, metavar="K", help="only trial K (1-based)")
+    sim.add_argument(
+        "--set", action="append", default=[], metavar="NAME=VALUE", dest="overrides",
+        help="change a physical setting of the simulator (repeatable)",
+    )  # fmt: skip
+    sim.add_argument("--plot", type=Path, metavar="FILE.png", help="draw both traces")
+    sim.add_argument(
+        "--initial-yaw", type=float, metavar="DEG", help="place the part at this yaw (deg)"
+    )
+    sim.add_argument("--sweep", type=int, metavar="N", help="try N evenly spaced initial yaws")
+    sim.add_argument("--yaw-threshold-deg", type=float, default=0.5, metavar="D")
+    sim.add_argument("--gap-threshold-mm", type=float, default=0.5, metavar="MM")
+    sim.add_argument(
+        "--default-settings", action="store_true",
+        help="a bag without /feeder_sim/settings: use the default settings",
+    )  # fmt: skip
     return ap
+
+
+def resimulate_trials(bag: Bag, args: argparse.Namespace) -> int:
+    """``--resimulate``: run, print and draw; returns the exit code (errors propagate)."""
+    import math
+
+    from orient_sim_pkg.errors import SettingsError
+    from orient_sim_pkg.replay.compare import format_comparison
+    from orient_sim_pkg.replay.plot import draw_comparisons
+    from orient_sim_pkg.replay.resimulate import parse_overrides
+    from orient_sim_pkg.replay.run import resimulate_bag
+
+    if args.sweep is not None and not 1 <= args.sweep <= 3600:
+        raise SettingsError(f"--sweep wants 1 to 3600 yaws, got {args.sweep}")
+    report = resimulate_bag(
+        bag,
+        trial=args.trial,
+        overrides=parse_overrides(args.overrides),
+        initial_yaw=None if args.initial_yaw is None else math.radians(args.initial_yaw),
+        sweep=args.sweep,
+        yaw_threshold_deg=args.yaw_threshold_deg,
+        gap_threshold_mm=args.gap_threshold_mm,
+        default_settings=args.default_settings,
+    )
+    comparisons = [t.comparison for t in report.trials]
+    if args.plot is not None:
+        draw_comparisons(
+            comparisons, args.plot, title=f"{bag.path.name}: recorded vs re-simulated",
+            ground_truth=report.ground_truth,
+        )  # fmt: skip
+    if args.json:
+        print(json.dumps(report.to_dict()))
+    else:
+        print(f"{report.bag}: settings {report.settings_source}")
+        for c in comparisons:
+            print(format_comparison(c))
+        if args.plot is not None:
+            print(f"figure: {args.plot}")
+    return 1 if any(c.first_divergence is not None for c in comparisons) else 0
 
 
 class _Ros:
@@ -224,10 +289,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         bag = read_bag(args.bag)
+        if args.resimulate:
+            return resimulate_trials(bag, args)
         if args.requests:
             return check_requests(bag, args)
         return replay(bag, args)
-    except RecordingError as err:
+    except OrientCellError as err:  # the bag, the recorded trial or a setting
         print(f"orient-replay: {err}", file=sys.stderr)
         return 2
 

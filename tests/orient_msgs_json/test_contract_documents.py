@@ -44,6 +44,7 @@ INSTANCES: list[c.Document] = [
     c.SimResetRequest(part=RECT, yaw=1.0, position=(0.1, -0.2), seed=3),
     c.SimResetRequest(part=RECT),
     c.SimResetResult(0.5, (0.0, 0.1), "rect"),
+    c.NodeSettings.of("feeder_sim", {"jaw_friction": 0.0, "seed": 3, "gui": False, "f": "w"}, 2.5),
 ]
 
 

@@ -26,7 +26,7 @@ def schema_of_example(path: Path) -> str:
 def test_every_document_type_has_its_schema_file_and_at_least_one_example() -> None:
     files = {p.name for p in (PACKAGE / "schemas").glob("*.schema.json")}
     assert files == {f"{n}.schema.json" for n in SCHEMA_NAMES}
-    assert len(contracts.DOCUMENT_TYPES) == 10
+    assert len(contracts.DOCUMENT_TYPES) == 11
     covered = {schema_of_example(p) for p in EXAMPLES}
     assert covered == set(BY_SCHEMA)
 
