@@ -309,7 +309,7 @@ def _message_events(
     return events, poses
 
 
-def _execution_starts(bag: Bag, decoders: Decoders) -> list[int]:
+def execution_starts(bag: Bag, decoders: Decoders) -> list[int]:
     """Log times (ns) at which the executor starts an execution: its status says ``starting``,
     or names a new ``request_id``, or its step falls back to 0."""
     topic = graph.EXECUTION_STATUS.name
@@ -364,7 +364,7 @@ def build_timeline(bag: Bag, decoders: Decoders | None = None) -> list[Trial]:
     markers = sorted(
         [c.request_time_ns for c in resets]
         or [c.request_time_ns for c in executes]
-        or _execution_starts(bag, dec)
+        or execution_starts(bag, dec)
         or [c.request_time_ns for c in plans]
     )
     setup = not markers or markers[0] > t0

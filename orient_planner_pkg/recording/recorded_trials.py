@@ -24,7 +24,6 @@ from typing import Literal
 from orient_msgs_json import (
     DONE_PHASE,
     ExecuteRequest,
-    ExecutionStatus,
     GripperCommand,
     GripperState,
     NodeSettings,
@@ -37,14 +36,16 @@ from orient_msgs_json import (
     graph,
 )
 from orient_planner_pkg.recording.bag_reader import Bag, Decoders, RawMessage
-from orient_planner_pkg.recording.bag_timeline import read_document, yaw_of_quaternion
+from orient_planner_pkg.recording.bag_timeline import (
+    execution_starts,
+    read_document,
+    yaw_of_quaternion,
+)
 from orient_planner_pkg.recording.errors import RecordingError
 from orient_planner_pkg.recording.service_calls import ServiceCall, carrier_calls
 
 ActionKind = Literal["jaw_angle", "close", "open", "push", "retract"]
 COMMAND_TOPICS = (graph.JAW_ANGLE_CMD.name, graph.GRIPPER_COMMAND.name)
-#: execution starts closer than this (ns) are one start (the status says it more than once)
-_SAME_START_NS = 50_000_000
 
 
 class MissingInBagError(RecordingError):
@@ -114,25 +115,6 @@ def _calls(bag: Bag, service: str, dec: Decoders) -> list[ServiceCall]:
     if service + graph.SERVICE_EVENT_SUFFIX not in bag.topics:
         return []
     return carrier_calls(bag, service, dec)
-
-
-def execution_starts(bag: Bag, dec: Decoders) -> list[int]:
-    """Log times (ns) at which the executor starts an execution: its status says ``starting``,
-    or names a new ``request_id``, or its step falls back to 0."""
-    starts: list[int] = []
-    previous_step: int | None = None
-    previous_id: str | None = None
-    for raw in bag.select([graph.EXECUTION_STATUS.name]):
-        status = read_document(ExecutionStatus, dec.decode(raw).data)
-        if status is None:
-            continue
-        new_id = status.request_id is not None and status.request_id != previous_id
-        restarted = status.step == 0 and previous_step not in (0, None)
-        begins = status.phase == "starting" or new_id or restarted or previous_step is None
-        if begins and (not starts or raw.log_time_ns - starts[-1] > _SAME_START_NS):
-            starts.append(raw.log_time_ns)
-        previous_step, previous_id = status.step, status.request_id
-    return starts
 
 
 def _stamp_s(msg: object) -> float:

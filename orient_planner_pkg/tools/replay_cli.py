@@ -85,9 +85,29 @@ def build_parser() -> argparse.ArgumentParser:
     return ap
 
 
+def _import_pybullet_to_stderr() -> None:
+    """Import pybullet with the process's stdout sent to stderr: it prints its build time on
+    the C library's stdout, which would otherwise land in the middle of a ``--json`` report."""
+    import ctypes
+    import os
+
+    sys.stdout.flush()
+    saved = os.dup(1)
+    try:
+        os.dup2(2, 1)
+        import pybullet  # noqa: F401
+
+        ctypes.CDLL(None).fflush(None)
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+
+
 def resimulate_trials(bag: Bag, args: argparse.Namespace) -> int:
     """``--resimulate``: run, print and draw; returns the exit code (errors propagate)."""
     import math
+
+    _import_pybullet_to_stderr()
 
     from orient_sim_pkg.errors import SettingsError
     from orient_sim_pkg.replay.compare import format_comparison

@@ -1,6 +1,7 @@
 """Hold a re-simulated trial against its recording, action by action, and name the first action
-where they part: the part yaw after it differs by more than ``yaw_threshold_deg``, the jaw gap by
-more than ``gap_threshold_mm``, or one of them faulted and the other did not.
+where they part: the part yaw after it differs by more than ``yaw_threshold_deg``, the jaw gap
+while the jaws hold the part (after a close or a retract) by more than ``gap_threshold_mm``, or
+one of them faulted and the other did not.
 
 Without ground truth (a hardware bag: no ``/part/pose``) only gaps and faults can be compared;
 the report then lists, for every close, the gap the model predicts against the recorded one.
@@ -11,7 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass
-from typing import Any
+from typing import Any, Literal
 
 from orient_planner_pkg.recording.recorded_trials import RecordedTrial
 
@@ -19,6 +20,10 @@ from .resimulate import SimulatedTrial
 
 YAW_THRESHOLD_DEG = 0.5
 GAP_THRESHOLD_MM = 0.5
+#: actions after which the jaws hold the part, so the gap is the part's width there (after the
+#: others it is how far the gripper opens, its own setting: not compared)
+GAP_ACTIONS = frozenset({"close", "retract"})
+ModelGap = Literal["simulator", "drawing"]
 
 
 def angle_difference_deg(a: float, b: float) -> float:
@@ -29,7 +34,8 @@ def angle_difference_deg(a: float, b: float) -> float:
 @dataclass(frozen=True)
 class StepComparison:
     """One action: recorded and re-simulated yaw after it (rad, None when unknown), gap (m)
-    and fault, and their differences (deg, mm; None when either side is unknown)."""
+    and fault, and their differences (deg, mm; None when either side is unknown; the gaps are
+    compared only where the jaws hold the part, ``holds_part``)."""
 
     action: int
     label: str
@@ -40,6 +46,7 @@ class StepComparison:
     recorded_fault: str | None
     resimulated_fault: str | None
     ran: bool
+    holds_part: bool = False
 
     @property
     def yaw_difference_deg(self) -> float | None:
@@ -49,7 +56,7 @@ class StepComparison:
 
     @property
     def gap_difference_mm(self) -> float | None:
-        if self.recorded_gap is None or self.resimulated_gap is None:
+        if not self.holds_part or self.recorded_gap is None or self.resimulated_gap is None:
             return None
         return 1000.0 * (self.resimulated_gap - self.recorded_gap)
 
@@ -156,8 +163,13 @@ def compare_trial(
     *,
     yaw_threshold_deg: float = YAW_THRESHOLD_DEG,
     gap_threshold_mm: float = GAP_THRESHOLD_MM,
+    model_gap: ModelGap = "simulator",
 ) -> TrialComparison:
-    """Step by step comparison of ``simulated`` with ``recorded`` (see the module docstring)."""
+    """Step by step comparison of ``simulated`` with ``recorded`` (see the module docstring).
+
+    ``model_gap`` ``"simulator"`` compares the recorded gaps with the simulator's (a bag from
+    the simulator); ``"drawing"`` with the drawing's width across the jaws at the simulated
+    yaw (a bag from hardware, whose jaws touch the part itself, not a collision margin)."""
     by_index = {a.index: a for a in simulated.actions}
     steps = []
     first: Divergence | None = None
@@ -169,10 +181,13 @@ def compare_trial(
             recorded_yaw=action.yaw_after,
             resimulated_yaw=None if sim is None else sim.yaw,
             recorded_gap=None if action.ack is None else action.ack.gap,
-            resimulated_gap=None if sim is None else sim.gap,
+            resimulated_gap=(
+                None if sim is None else sim.gap if model_gap == "simulator" else sim.width
+            ),
             recorded_fault=action.fault,
             resimulated_fault=None if sim is None else sim.fault,
             ran=sim is not None,
+            holds_part=action.kind in GAP_ACTIONS,
         )
         steps.append(step)
         if first is None:

@@ -12,6 +12,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
+from matplotlib.ticker import MaxNLocator
 
 from .compare import TrialComparison
 
@@ -44,9 +45,9 @@ def draw_comparisons(
             x = [0, *[s.action for s in steps]]
             start = c.recorded_initial_yaw
             rec = _unwrapped_deg([start, *[s.recorded_yaw for s in steps]], None)
-            sim = _unwrapped_deg(
-                [c.resimulated_initial_yaw, *[s.resimulated_yaw for s in steps]], rec[0]
-            )
+            first = None if math.isnan(rec[0]) else math.radians(rec[0])
+            sim_yaws = [c.resimulated_initial_yaw, *[s.resimulated_yaw for s in steps]]
+            sim = _unwrapped_deg(sim_yaws, first)
             ax.plot(x, rec, "o", color="tab:orange", ms=7, mfc="none", label="recorded")
             ax.plot(x, sim, "-", marker=".", color="tab:blue", lw=1.2, label="re-simulated")
             ax.set_ylabel("part yaw (°)")
@@ -81,7 +82,8 @@ def draw_comparisons(
             head += "; no divergence"
         ax.set_title(head, fontsize=9, loc="left")
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=8, loc="lower right")
+        ax.legend(fontsize=8, loc="best")
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     axes[-1, 0].set_xlabel("action (0 = placement)")
     if title:
         fig.suptitle(title, fontsize=10)

@@ -32,13 +32,17 @@ SETTING_NAMES: tuple[str, ...] = tuple(f.name for f in fields(SimSettings))
 @dataclass(frozen=True)
 class SimulatedAction:
     """What the simulator did for one recorded action: its state once done (None: it never
-    finished), the fault text (None: none), the part yaw (rad in [0, 2π)) and gap (m) after."""
+    finished), the fault text (None: none), the part yaw (rad in [0, 2π)) and gap (m) after,
+    and ``width`` (m): the drawing's extent across the jaws at that yaw and jaw angle, the gap
+    a gripper would read with the jaws on the part (the simulator's own gap is wider by its
+    collision margins, about 1.9 mm)."""
 
     index: int
     state: GripperState | None
     fault: str | None
     yaw: float | None
     gap: float | None
+    width: float | None = None
 
 
 @dataclass(frozen=True)
@@ -96,6 +100,15 @@ def trial_settings(
             values[name] = int(value) if kind == "int" else float(value)
     values.update(overrides)
     return SimSettings.from_mapping(values)
+
+
+def width_across_jaws(part: Part, yaw: float, jaw_angle: float) -> float:
+    """Extent (m) of ``part`` at ``yaw`` along the jaws' closing direction (−sin α, cos α):
+    its diameter function at ψ = yaw − α (CONVENTIONS.md)."""
+    psi = yaw - jaw_angle
+    c, s = math.cos(psi), math.sin(psi)
+    across = [x * s + y * c for x, y in part.vertices_m()]
+    return max(across) - min(across)
 
 
 def centred_position(part: Part, yaw: float) -> tuple[float, float]:
@@ -193,8 +206,11 @@ def resimulate(
             pose = None if snap is None else snap.part_pose
             yaw = None if pose is None else pose.yaw % (2.0 * math.pi)
             gap = None if snap is None else snap.readings.gap
+            width = None
+            if snap is not None and yaw is not None:
+                width = width_across_jaws(part, yaw, snap.readings.jaw_angle)
             fault = state.fault if state.phase == "fault" else None
-            done.append(SimulatedAction(action.index, state, fault, yaw, gap))
+            done.append(SimulatedAction(action.index, state, fault, yaw, gap, width))
             if fault is not None:
                 break
         return SimulatedTrial(settings, placed.yaw % (2.0 * math.pi), tuple(done))

@@ -5,7 +5,9 @@ A bag from the simulator holds everything: the placements (the reset service's i
 the settings (``/feeder_sim/settings``), the commands and the part's ground truth. A bag from
 hardware has no placements, settings or ground truth: it is re-simulated from a chosen initial
 yaw, or from each of ``sweep`` evenly spaced ones (the one whose gaps after every close match
-the recorded gaps best is reported), with the default settings unless ``--set`` changes some.
+the recorded gaps best is reported), with the default settings unless ``--set`` changes some;
+its recorded gaps are held against the drawing's width across the jaws at the simulated yaw
+(what the model predicts a gripper reads), not against the simulator's own contact gap.
 """
 
 from __future__ import annotations
@@ -24,7 +26,13 @@ from orient_planner_pkg.recording.recorded_trials import (
     recorded_trials,
 )
 
-from .compare import GAP_THRESHOLD_MM, YAW_THRESHOLD_DEG, TrialComparison, compare_trial
+from .compare import (
+    GAP_THRESHOLD_MM,
+    YAW_THRESHOLD_DEG,
+    ModelGap,
+    TrialComparison,
+    compare_trial,
+)
 from .resimulate import resimulate, trial_settings
 
 
@@ -166,16 +174,24 @@ def resimulate_bag(
         if not t.actions:
             raise MissingInBagError(f"trial {t.trial} of {bag.path} has no gripper commands")
         settings = trial_settings(t.settings, changes)
-        compare = {"yaw_threshold_deg": yaw_threshold_deg, "gap_threshold_mm": gap_threshold_mm}
+        model: ModelGap = "drawing" if hardware else "simulator"
         if sweep is not None and initial_yaw is None:
             points = []
             for k in range(sweep):
                 yaw = 2.0 * math.pi * k / sweep
-                c = compare_trial(t, resimulate(t, settings, initial_yaw=yaw), **compare)
+                sim = resimulate(t, settings, initial_yaw=yaw)
+                c = compare_trial(
+                    t, sim, yaw_threshold_deg=yaw_threshold_deg,
+                    gap_threshold_mm=gap_threshold_mm, model_gap=model,
+                )  # fmt: skip
                 points.append(SweepPoint(yaw, rms_gap_difference_mm(c), c))
             best = min(points, key=_sweep_key)
             reports.append(TrialReport(best.comparison, tuple(points)))
         else:
             sim = resimulate(t, settings, initial_yaw=initial_yaw)
-            reports.append(TrialReport(compare_trial(t, sim, **compare)))
+            c = compare_trial(
+                t, sim, yaw_threshold_deg=yaw_threshold_deg,
+                gap_threshold_mm=gap_threshold_mm, model_gap=model,
+            )  # fmt: skip
+            reports.append(TrialReport(c))
     return Report(str(bag.path), not hardware, source, tuple(reports))

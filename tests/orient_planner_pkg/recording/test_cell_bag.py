@@ -64,8 +64,11 @@ def test_a_cell_run_records_every_topic_and_ends_at_the_final_yaw(
     assert angular_distance(yaws[-1], final_yaw) < 0.0175  # 1°
     trials = build_timeline(bag, decoders)
     assert [t.index for t in trials if t.index > 0] == [1, 2]
-    for trial in trials[-2:]:  # recorded from the very first status of each trial
-        assert trial.events[0].text.startswith("executor step 0/"), trial.events[:3]
+    for trial in trials[-2:]:  # from its placement (the reset is introspected) on
+        kinds = [e.kind for e in trial.events]
+        assert kinds[:2] == ["reset", "execute_request"], trial.events[:3]
+        status = next(e for e in trial.events if e.kind == "status")
+        assert status.text.startswith("executor step 0/"), trial.events[:3]
     assert trials[-1].final_yaw is not None
     assert angular_distance(trials[-1].final_yaw, final_yaw) < 0.0175
     assert decode_everything_with_both_readers(bag_path) == len(bag.messages)
@@ -110,10 +113,8 @@ def test_requests_check_reports_no_difference_on_the_committed_bag(ros_domain: i
     assert check.returncode == 0, check.stdout + check.stderr
     report = json.loads(check.stdout)
     assert report["requests"] and report["different"] == 0
-    # the older launcher's readiness probe ('{}') is in this bag; it is skipped, not re-sent
-    assert report["skipped"] == 1 and report["requests"][0]["skipped"] is True
-    assert report["same"] == len(report["requests"]) - 1 >= 1
-    assert all(r["added"] == ["/units"] for r in report["requests"][1:])
+    # today's launcher never probes the planner with a made-up request: every one is real
+    assert report["skipped"] == 0 and report["same"] == len(report["requests"]) >= 1
 
 
 def test_orient_cell_up_records_until_sigterm_and_no_bag_turns_it_off(
