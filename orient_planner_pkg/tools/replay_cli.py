@@ -130,7 +130,8 @@ def resimulate_trials(bag: Bag, args: argparse.Namespace) -> int:
     comparisons = [t.comparison for t in report.trials]
     if args.plot is not None:
         draw_comparisons(
-            comparisons, args.plot, title=f"{bag.path.name}: recorded vs re-simulated",
+            comparisons, args.plot,
+            title=f"{bag.path.name}: recorded vs re-simulated (settings {report.settings_source})",
             ground_truth=report.ground_truth,
         )  # fmt: skip
     if args.json:

@@ -244,6 +244,50 @@ def test_a_physical_parameter_outside_its_range_is_rejected(
     assert [r.successful for r in results] == [False, True]
 
 
+def test_the_settings_are_latched_and_sent_again_after_every_change(
+    feeder: tuple[NodeProcess, CellClient],
+) -> None:
+    from rclpy.parameter import Parameter
+    from rclpy.parameter_client import AsyncParameterClient
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    from std_msgs.msg import String
+
+    from orient_msgs_json import NodeSettings
+    from orient_sim_pkg.physics.settings import PARAMETERS
+
+    _, cell = feeder
+    docs: list[NodeSettings] = []
+    latched = QoSProfile(
+        depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
+    )
+
+    def take(msg: Any) -> None:
+        docs.append(NodeSettings.from_json(msg.data))
+
+    sub = cell.node.create_subscription(String, "/feeder_sim/settings", take, latched)
+    try:
+        first = wait_for(lambda: docs[0] if docs else None, 10.0)  # a late joiner gets it
+        assert first.node == "/feeder_sim"
+        assert {p.name for p in PARAMETERS} <= set(first.parameters)
+        assert first.parameters["frame_id"] == "world" and first.parameters["gui"] is False
+        client = AsyncParameterClient(cell.node, "feeder_sim")
+        assert client.wait_for_services(timeout_sec=10.0)
+        done = threading.Event()
+        future = client.set_parameters([Parameter("jaw_friction", value=0.02)])
+        future.add_done_callback(lambda _f: done.set())
+        assert done.wait(10.0) and future.result().results[0].successful
+        changed = wait_for(
+            lambda: next((d for d in docs if d.parameters["jaw_friction"] == 0.02), None), 10.0
+        )
+        assert changed.stamp >= first.stamp
+        set_back = client.set_parameters([Parameter("jaw_friction", value=0.0)])
+        back = threading.Event()
+        set_back.add_done_callback(lambda _f: back.set())
+        assert back.wait(10.0)
+    finally:
+        cell.node.destroy_subscription(sub)
+
+
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
 def test_the_node_exits_cleanly_on_a_signal(sig: int, tmp_path: Path) -> None:
     with NodeProcess(FEEDER, next_domain_id(), log_dir=tmp_path) as proc:
