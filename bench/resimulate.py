@@ -59,9 +59,9 @@ def record_and_resimulate(
         argv += ["--params-file", str(params)]
     subprocess.run(argv, check=True, capture_output=True, timeout=1800, cwd=folder)
     start = time.monotonic()
+    replay = [sys.executable, "-m", "orient_planner_pkg.tools.replay_cli", str(bag)]
     done = subprocess.run(
-        [sys.executable, "-m", "orient_planner_pkg.tools.replay_cli", str(bag), "--resimulate"]
-        + ["--json"],
+        [*replay, "--resimulate", "--json"],
         capture_output=True,
         text=True,
         timeout=1800,
@@ -113,7 +113,8 @@ def reused_world(trials: int) -> dict[str, Any]:
         sim = FeederSim()
         fresh.append(run(sim, k))
         sim.shutdown()
-    diffs = [abs(math.degrees(math.remainder(a - b, 2 * math.pi))) for a, b in zip(in_turn, fresh)]
+    pairs = zip(in_turn, fresh, strict=True)
+    diffs = [abs(math.degrees(math.remainder(a - b, 2 * math.pi))) for a, b in pairs]
     return {"trials": trials, "max_difference_deg": max(diffs)}
 
 
