@@ -17,6 +17,7 @@ Angles rad (world; yaws in [0, 2π)), lengths m, times ns since the epoch. Pure:
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass
 from typing import Literal
@@ -157,12 +158,11 @@ def _actions(
                 sent.append((raw.log_time_ns, None, command))
                 last_angle = None
     actions = []
+    state_times = [t_state for t_state, _ in states]
     for index, (t, angle, command) in enumerate(sent, start=1):
         ack: GripperState | None = None
         fault: str | None = None
-        for t_state, state in states:
-            if t_state < t:
-                continue
+        for _, state in states[bisect.bisect_left(state_times, t) :]:
             if state.phase == "fault":
                 fault = state.fault or "fault"
                 break
@@ -175,7 +175,8 @@ def _actions(
                 break
         yaw = None
         if ack is not None:
-            yaw = next((y for s, y in zip(poses, pose_yaws, strict=True) if s >= ack.stamp), None)
+            k = bisect.bisect_left(poses, ack.stamp)  # stamps rise: one node's clock
+            yaw = pose_yaws[k] if k < len(pose_yaws) else None
         kind: ActionKind = "jaw_angle" if command is None else command.op
         actions.append(RecordedAction(index, kind, t, angle, command, ack, fault, yaw))
     return tuple(actions)
@@ -211,6 +212,9 @@ def recorded_trials(bag: Bag, decoders: Decoders | None = None) -> RecordedBag:
     pose_msgs = [(raw, dec.decode(raw)) for raw in bag.select([graph.PART_POSE.name])]
     settings = _settings_docs(bag, dec)
     commands = bag.select(list(COMMAND_TOPICS))
+    pose_times = [raw.log_time_ns for raw, _ in pose_msgs]
+    state_times = [t for t, _ in states]
+    command_times = [m.log_time_ns for m in commands]
     trials = []
     for number, start in enumerate(starts, start=1):
         end = starts[number] if number < len(starts) else None
@@ -218,11 +222,15 @@ def recorded_trials(bag: Bag, decoders: Decoders | None = None) -> RecordedBag:
         def within(ns: int, lo: int = start, hi: int | None = end) -> bool:
             return ns >= lo and (hi is None or ns < hi)
 
-        mine = [(raw, m) for raw, m in pose_msgs if within(raw.log_time_ns)]
+        def span(times: list[int], lo: int = start, hi: int | None = end) -> slice:
+            last = len(times) if hi is None else bisect.bisect_left(times, hi)
+            return slice(bisect.bisect_left(times, lo), last)
+
+        mine = pose_msgs[span(pose_times)]
         stamps = [_stamp_s(m) for _, m in mine]
         yaws = [yaw_of_quaternion(*_quaternion(m)) for _, m in mine]
-        in_trial = [m for m in commands if within(m.log_time_ns)]
-        actions = _actions(in_trial, [s for s in states if within(s[0])], stamps, yaws, dec)
+        in_trial = commands[span(command_times)]
+        actions = _actions(in_trial, states[span(state_times)], stamps, yaws, dec)
         reset_call = next((c for c in resets if within(c.request_time_ns)), None)
         reset = None if reset_call is None else read_document(SimResetRequest, reset_call.request)
         placed = None

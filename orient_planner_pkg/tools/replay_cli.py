@@ -17,7 +17,8 @@ re-runs recorded trials on a fresh headless simulator (no ROS graph) with the re
 (``--set`` changes some), the recorded placement and the recorded commands, each waited for
 until the simulator acknowledges it, and names per trial the first action where re-simulation
 and recording part (``--yaw-threshold-deg``, ``--gap-threshold-mm``). A bag without
-``/part/pose`` (hardware) needs ``--initial-yaw DEG`` or ``--sweep N``. Exit 0 when every trial
+``/part/pose`` (hardware) needs ``--initial-yaw DEG`` or ``--sweep N``; ``--part PART`` simulates
+another part than the recorded one (or one a hardware bag does not name). Exit 0 when every trial
 re-simulated without a divergence, 1 when some diverged, 2 for bad input (a bag without what is
 needed, no such trial, an unknown setting).
 """
@@ -76,6 +77,9 @@ def build_parser() -> argparse.ArgumentParser:
         "--initial-yaw", type=float, metavar="DEG", help="place the part at this yaw (deg)"
     )
     sim.add_argument("--sweep", type=int, metavar="N", help="try N evenly spaced initial yaws")
+    sim.add_argument(
+        "--part", metavar="PART", help="simulate this part (file or shipped name) instead"
+    )
     sim.add_argument("--yaw-threshold-deg", type=float, default=0.5, metavar="D")
     sim.add_argument("--gap-threshold-mm", type=float, default=0.5, metavar="MM")
     sim.add_argument(
@@ -109,6 +113,7 @@ def resimulate_trials(bag: Bag, args: argparse.Namespace) -> int:
 
     _import_pybullet_to_stderr()
 
+    from orient_planner_pkg.parts import resolve_part
     from orient_sim_pkg.errors import SettingsError
     from orient_sim_pkg.replay.compare import format_comparison
     from orient_sim_pkg.replay.plot import draw_comparisons
@@ -126,6 +131,7 @@ def resimulate_trials(bag: Bag, args: argparse.Namespace) -> int:
         yaw_threshold_deg=args.yaw_threshold_deg,
         gap_threshold_mm=args.gap_threshold_mm,
         default_settings=args.default_settings,
+        part=None if args.part is None else resolve_part(args.part),
     )
     comparisons = [t.comparison for t in report.trials]
     if args.plot is not None:

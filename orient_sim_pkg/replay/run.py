@@ -14,10 +14,10 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
-from orient_msgs_json import graph
+from orient_msgs_json import Part, graph
 from orient_planner_pkg.recording.bag_reader import Bag
 from orient_planner_pkg.recording.recorded_trials import (
     MissingInBagError,
@@ -114,6 +114,18 @@ def rms_gap_difference_mm(c: TrialComparison) -> float | None:
     return math.sqrt(sum(d * d for d in diffs) / len(diffs))
 
 
+def with_part(trial: RecordedTrial, part: Part) -> RecordedTrial:
+    """``trial`` with ``part`` in place of its recorded one (a recorded reset keeps the yaw and
+    position it placed the part at)."""
+    reset = trial.reset
+    if reset is not None:
+        placed = trial.placed
+        yaw = reset.yaw if placed is None else placed.yaw
+        position = reset.position if placed is None else placed.position
+        reset = replace(reset, part=part, yaw=yaw, position=position, seed=None)
+    return replace(trial, part=part, reset=reset)
+
+
 def _sweep_key(p: SweepPoint) -> float:
     return math.inf if p.rms_gap_difference_mm is None else p.rms_gap_difference_mm
 
@@ -138,8 +150,13 @@ def resimulate_bag(
     yaw_threshold_deg: float = YAW_THRESHOLD_DEG,
     gap_threshold_mm: float = GAP_THRESHOLD_MM,
     default_settings: bool = False,
+    part: Part | None = None,
 ) -> Report:
     """Re-simulate ``trial`` (all when None) of ``bag`` and compare (module docstring).
+
+    ``part`` replaces every trial's recorded part (the part a bag from hardware does not name,
+    or another drawing to hold against the recording); a recorded placement then keeps its yaw
+    and position, its seed is not used.
 
     Raises:
         MissingInBagError: no commands, no such trial, no part, a simulator bag without
@@ -166,6 +183,8 @@ def resimulate_bag(
         source += " with " + ", ".join(f"{k}={v}" for k, v in sorted(changes.items()))
     reports = []
     for t in chosen:
+        if part is not None:
+            t = with_part(t, part)
         if t.part is None:
             raise MissingInBagError(
                 f"trial {t.trial} of {bag.path} has no part: no {graph.RESET.name}, "

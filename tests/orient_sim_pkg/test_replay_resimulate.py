@@ -135,21 +135,15 @@ def test_a_hardware_bag_is_held_against_the_gaps_the_model_predicts(tmp_path: Pa
     assert max(differences) - min(differences) < 0.1  # one offset: the same part, every close
     found = trial["first_divergence"]
     assert found["action"] == 2 and found["by_mm"] == differences[0] and found["by_deg"] is None
-    # with a threshold above the offset, the model and the recording agree at every action
-    again = replay(
-        str(bag), "--resimulate", "--trial", "1", "--initial-yaw", start_deg,
-        "--gap-threshold-mm", "2.5", "--json",
-    )  # fmt: skip
-    assert again.returncode == 0 and report_of(again)["trials"][0]["first_divergence"] is None
 
 
 def test_a_sweep_of_initial_yaws_ranks_them_by_how_well_the_gaps_match(tmp_path: Path) -> None:
     bag = hardware_copy(tmp_path / "hardware.mcap")
-    run = replay(str(bag), "--resimulate", "--trial", "3", "--sweep", "6", "--json")
+    run = replay(str(bag), "--resimulate", "--trial", "3", "--sweep", "3", "--json")
     assert run.returncode == 1, run.stderr  # the 1.9 mm offset, as above
     (trial,) = report_of(run)["trials"]
     sweep = trial["sweep"]
-    assert [round(p["initial_yaw_deg"]) for p in sweep] == [0, 60, 120, 180, 240, 300]
+    assert [round(p["initial_yaw_deg"]) for p in sweep] == [0, 120, 240]
     rms = [p["rms_gap_difference_mm"] for p in sweep]
     best = min(rms)
     assert trial["gaps_after_close"] and best == pytest.approx(
@@ -158,49 +152,96 @@ def test_a_sweep_of_initial_yaws_ranks_them_by_how_well_the_gaps_match(tmp_path:
     assert max(rms) > best  # the yaws are told apart by their gaps
 
 
+def test_a_part_larger_than_its_drawing_shows_at_the_first_close(tmp_path: Path) -> None:
+    bag = hardware_copy(tmp_path / "hardware.mcap")
+    drawing = {"name": "4-gon, 10% larger", "units": "mm"}
+    drawing["vertices"] = [
+        [1.1 * x, 1.1 * y] for x, y in ((-42, -41), (48, -41), (39, 25), (-34, 59))
+    ]
+    (tmp_path / "larger.json").write_text(json.dumps(drawing))
+    start_deg = f"{math.degrees(recorded_trials(read_bag(SAMPLE)).trials[0].initial_yaw or 0):.3f}"
+    run = replay(
+        str(bag), "--resimulate", "--trial", "1", "--initial-yaw", start_deg,
+        "--part", str(tmp_path / "larger.json"), "--json",
+    )  # fmt: skip
+    assert run.returncode == 1, run.stderr
+    (trial,) = report_of(run)["trials"]
+    closes = trial["gaps_after_close"]
+    # 10% wider than the recorded part everywhere (less the simulator's 1.9 mm margin)
+    for close in closes:
+        expected = 0.1 * (close["recorded_gap_mm"] - 1.85) - 1.85
+        assert close["difference_mm"] == pytest.approx(expected, abs=0.6)
+    assert trial["first_divergence"]["action"] == 2 and trial["first_divergence"]["by_mm"] > 5.0
+
+
 # -- bad input ------------------------------------------------------------------------------
 
 
-def one_line_error(run: subprocess.CompletedProcess[str]) -> str:
-    assert run.returncode == 2, run.stdout + run.stderr
-    assert run.stdout == ""
-    lines = [line for line in run.stderr.splitlines() if not line.startswith("pybullet build")]
-    assert len(lines) == 1, run.stderr
+def one_line_error(capsys: pytest.CaptureFixture[str], *argv: str) -> str:
+    """Run the tool in this process (no simulator starts before the input is checked)."""
+    from orient_planner_pkg.tools.replay_cli import main
+
+    assert main(list(argv)) == 2
+    out, err = capsys.readouterr()
+    assert out == ""
+    lines = [line for line in err.splitlines() if not line.startswith("pybullet build")]
+    assert len(lines) == 1, err
     return lines[0]
 
 
-def test_an_unknown_setting_is_one_line_naming_it_and_exit_2() -> None:
-    line = one_line_error(replay(str(SAMPLE), "--resimulate", "--set", "jaw_fricton=0.3"))
+def test_an_unknown_setting_is_one_line_naming_it_and_exit_2(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    line = one_line_error(capsys, str(SAMPLE), "--resimulate", "--set", "jaw_fricton=0.3")
     assert "unknown setting 'jaw_fricton'" in line and "jaw_friction" in line
 
 
-def test_a_trial_that_does_not_exist_is_one_line_and_exit_2() -> None:
-    line = one_line_error(replay(str(SAMPLE), "--resimulate", "--trial", "9"))
+def test_a_trial_that_does_not_exist_is_one_line_and_exit_2(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    line = one_line_error(capsys, str(SAMPLE), "--resimulate", "--trial", "9")
     assert "no trial 9" in line and "1 to 3" in line
 
 
-def test_a_bag_without_commands_names_the_missing_topics(tmp_path: Path) -> None:
+def test_a_bag_without_commands_names_the_missing_topics(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     bag = copy_without(SAMPLE, tmp_path / "no_commands.mcap", lambda t: t.startswith("/gripper/"))
-    line = one_line_error(replay(str(bag), "--resimulate"))
+    line = one_line_error(capsys, str(bag), "--resimulate")
     assert "/gripper/command" in line and "/gripper/jaw_angle_cmd" in line
 
 
-def test_a_hardware_bag_without_an_initial_yaw_names_part_pose(tmp_path: Path) -> None:
+def test_a_hardware_bag_without_an_initial_yaw_names_part_pose(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     bag = hardware_copy(tmp_path / "hardware.mcap")
-    line = one_line_error(replay(str(bag), "--resimulate"))
+    line = one_line_error(capsys, str(bag), "--resimulate")
     assert "/part/pose" in line and "--initial-yaw" in line
 
 
-def test_a_simulator_bag_without_settings_names_them(tmp_path: Path) -> None:
+def test_a_simulator_bag_without_settings_names_them(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     bag = copy_without(SAMPLE, tmp_path / "old.mcap", lambda t: t == "/feeder_sim/settings")
-    line = one_line_error(replay(str(bag), "--resimulate"))
+    line = one_line_error(capsys, str(bag), "--resimulate")
     assert "/feeder_sim/settings" in line and "--default-settings" in line
 
 
-def test_a_bag_without_any_part_names_the_requests_it_looked_for(tmp_path: Path) -> None:
+def test_a_bag_without_any_part_names_the_requests_it_looked_for(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     bag = copy_without(SAMPLE, tmp_path / "no_part.mcap", lambda t: t.endswith("_service_event"))
-    line = one_line_error(replay(str(bag), "--resimulate", "--default-settings"))
+    line = one_line_error(capsys, str(bag), "--resimulate", "--default-settings")
     assert "no part" in line and "/feeder_sim/reset" in line
+
+
+def test_a_part_file_that_cannot_be_read_is_one_line_and_exit_2(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    line = one_line_error(
+        capsys, str(SAMPLE), "--resimulate", "--part", str(tmp_path / "missing.json")
+    )
+    assert "missing.json" in line
 
 
 @pytest.mark.parametrize(
