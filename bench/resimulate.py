@@ -25,10 +25,12 @@ import time
 from pathlib import Path
 from typing import Any
 
+from orient_msgs_json import Action
+
 ROOT = Path(__file__).resolve().parents[1]
 RUNS = (
-    ("fourgon", "squeeze", {}),
-    ("house", "push-grasp", {"real_time_factor": "1.0", "jaw_friction": "0.01"}),
+    ("fourgon", Action.SQUEEZE.value, {}),
+    ("house", Action.PUSH_GRASP.value, {"real_time_factor": "1.0", "jaw_friction": "0.01"}),
 )
 
 
