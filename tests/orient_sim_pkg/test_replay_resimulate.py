@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-from replay_bags import SAMPLE, copy_without, hardware_copy
+from replay_bags import SAMPLE, copy_without, hardware_copy, with_recorded_fault
 
 from orient_planner_pkg.recording.bag_reader import read_bag
 from orient_planner_pkg.recording.recorded_trials import recorded_trials
@@ -105,6 +105,24 @@ def test_a_higher_jaw_friction_is_found_at_the_first_squeeze_it_changes() -> Non
     assert all(s["yaw_difference_deg"] <= 0.5 for s in steps[: first["action"] - 1])
     # friction acts only where the jaws touch the part: this trial's first squeeze (#34)
     assert found["label"] == "#34 close" and found["by_deg"] > 5.0
+
+
+def test_a_fault_in_the_recording_only_is_the_divergence_and_a_resent_angle_is_one_action(
+    tmp_path: Path,
+) -> None:
+    bag = with_recorded_fault(tmp_path / "faulted.mcap", seq=38)
+    trial = recorded_trials(read_bag(bag)).trials[2]
+    assert len(trial.actions) == 19  # the 3 re-sent jaw angles are not actions of their own
+    faulted = trial.actions[6]
+    assert faulted.label() == "#38 close" and faulted.ack is None
+    assert faulted.fault is not None and faulted.fault.startswith("part_tipped")
+    assert all(a.fault is None for a in trial.actions[:6])
+    run = replay(str(bag), "--resimulate", "--trial", "3", "--json")
+    assert run.returncode == 1, run.stderr
+    (report,) = report_of(run)["trials"]
+    found = report["first_divergence"]
+    assert found["action"] == 7 and "fault in the recording only" in found["what"]
+    assert all(s["yaw_difference_deg"] == 0.0 for s in report["steps"][:6])
 
 
 # -- a bag from hardware --------------------------------------------------------------------
