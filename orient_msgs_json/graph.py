@@ -202,8 +202,12 @@ ACCESS: dict[str, NodeAccess] = {
         introspected=(RESET,),
         lifecycle=True,
     ),
-    RECORDER_NODE: NodeAccess(RECORDER_NODE, subscribes=("*",)),
-    LIVE_VIEW_NODE: NodeAccess(LIVE_VIEW_NODE, subscribes=LIVE_VIEW_TOPICS),
+    RECORDER_NODE: NodeAccess(
+        RECORDER_NODE, publishes=(settings_topic(RECORDER_NODE),), subscribes=("*",)
+    ),
+    LIVE_VIEW_NODE: NodeAccess(
+        LIVE_VIEW_NODE, publishes=(settings_topic(LIVE_VIEW_NODE),), subscribes=LIVE_VIEW_TOPICS
+    ),
     CONTROLLER: NodeAccess(
         "orient_cell_client",
         subscribes=(EXECUTION_STATUS, PART_POSE, LAST_PLAN),

@@ -111,6 +111,7 @@
       <profiles>
         <profile ns="/" node="cell_recorder">
           <topics publish="ALLOW">
+            <topic>/cell_recorder/settings</topic>
             <topic>/parameter_events</topic>
             <topic>/ros_discovery_info</topic>
             <topic>/rosout</topic>
@@ -135,6 +136,7 @@
       <profiles>
         <profile ns="/" node="cell_live_view">
           <topics publish="ALLOW">
+            <topic>/cell_live_view/settings</topic>
             <topic>/parameter_events</topic>
             <topic>/ros_discovery_info</topic>
             <topic>/rosout</topic>

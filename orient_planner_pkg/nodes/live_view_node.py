@@ -28,7 +28,7 @@ from orient_msgs_json import graph, qos
 from orient_msgs_json.graph import TopicSpec
 from orient_planner_pkg.live_view import LiveView
 from orient_planner_pkg.nodes.live_view_settings import SETTINGS
-from orient_planner_pkg.runtime import declare_settings, run_node, subscription
+from orient_planner_pkg.runtime import declare_settings, latch_settings, run_node, subscription
 
 
 def viewer_spec(spec: TopicSpec) -> TopicSpec:
@@ -45,6 +45,7 @@ class LiveViewNode(Node):
     def __init__(self) -> None:
         super().__init__(graph.LIVE_VIEW_NODE)
         v = declare_settings(self, SETTINGS)
+        latch_settings(self)
         self.view = LiveView(host=str(v["host"]), port=int(v["port"]))
         for spec in graph.LIVE_VIEW_TOPICS:
             subscription(self, viewer_spec(spec), self._forward(spec.name))

@@ -37,7 +37,7 @@ from orient_planner_pkg.recording.ros_types import (
     qos_record,
     subscription_qos,
 )
-from orient_planner_pkg.runtime import declare_settings, run_node
+from orient_planner_pkg.runtime import declare_settings, latch_settings, run_node
 from orient_planner_pkg.runtime.topics import raw_subscription
 
 DRAIN_MAX_S = 2.0  # longest time (s) spent after a signal recording what had already arrived
@@ -51,6 +51,7 @@ class RecorderNode(Node):
     def __init__(self) -> None:
         super().__init__(graph.RECORDER_NODE)
         v = declare_settings(self, SETTINGS)
+        latch_settings(self)
         self.output, self._recorder = bag_recorder(v)
         self._depth = int(v["depth"])
         self.executor_kind = str(v["executor"])

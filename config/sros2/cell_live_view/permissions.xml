@@ -20,6 +20,7 @@
             <topic>rr/cell_live_view/list_parametersReply</topic>
             <topic>rr/cell_live_view/set_parametersReply</topic>
             <topic>rr/cell_live_view/set_parameters_atomicallyReply</topic>
+            <topic>rt/cell_live_view/settings</topic>
             <topic>rt/parameter_events</topic>
             <topic>rt/ros_discovery_info</topic>
             <topic>rt/rosout</topic>

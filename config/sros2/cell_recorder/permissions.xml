@@ -20,6 +20,7 @@
             <topic>rr/cell_recorder/list_parametersReply</topic>
             <topic>rr/cell_recorder/set_parametersReply</topic>
             <topic>rr/cell_recorder/set_parameters_atomicallyReply</topic>
+            <topic>rt/cell_recorder/settings</topic>
             <topic>rt/parameter_events</topic>
             <topic>rt/ros_discovery_info</topic>
             <topic>rt/rosout</topic>
