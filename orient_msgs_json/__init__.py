@@ -1,9 +1,10 @@
 """orient-cell's protocol package: everything two parts of the cell must agree on, and no ROS.
 
 - the documents (:mod:`.planning`, :mod:`.execution`, :mod:`.gripper`, :mod:`.sim`, :mod:`.part`,
-  and :mod:`.plan`, the one plan type the planning core and PlanResponse share): frozen
-  dataclasses with ``from_json``/``from_dict``/``to_json``/``to_dict``, validated against the
-  JSON Schemas in ``orient_msgs_json/schemas/`` (draft 2020-12, the single source of truth);
+  :mod:`.settings` and :mod:`.plan`, the one plan type the planning core and PlanResponse
+  share): frozen dataclasses with ``from_json``/``from_dict``/``to_json``/``to_dict``,
+  validated against the JSON Schemas in ``orient_msgs_json/schemas/`` (draft 2020-12, the
+  single source of truth);
 - the vocabulary (:mod:`.enums`): actions, gripper ops and phases, execution phases, and the
   tables between them;
 - the ROS graph (:mod:`.graph`): node, topic and service names with their types, and their QoS
@@ -58,6 +59,7 @@ from .plan import (
 )
 from .planning import ErrorResponse, PlanRequest, PlanResponse
 from .schema import SCHEMA_NAMES, SCHEMA_VERSION, load_schema, parse_json, schema_text
+from .settings import NodeSettings, ParameterValue
 from .sim import SimResetRequest, SimResetResult
 
 DOCUMENT_TYPES: tuple[type[Document], ...] = (
@@ -71,6 +73,7 @@ DOCUMENT_TYPES: tuple[type[Document], ...] = (
     GripperState,
     SimResetRequest,
     SimResetResult,
+    NodeSettings,
 )
 
 __all__ = [
@@ -106,9 +109,11 @@ __all__ = [
     "InvalidDocumentError",
     "InvalidJsonError",
     "NestingTooDeepError",
+    "NodeSettings",
     "NonFiniteNumberError",
     "NumberTooLargeError",
     "OrientCellError",
+    "ParameterValue",
     "Part",
     "Plan",
     "PlanRequest",

@@ -111,6 +111,20 @@ def service_event_topic(service: str | ServiceSpec) -> str:
     return name.rstrip("/") + SERVICE_EVENT_SUFFIX
 
 
+#: the last part of every node's settings topic, ``/<node>/settings`` (a NodeSettings document)
+SETTINGS_SUFFIX = "/settings"
+
+
+def settings_topic(node: str) -> TopicSpec:
+    """The latched topic on which node ``node`` (a name, or a fully qualified ``/ns/name``)
+    publishes its parameters: ``/<node>/settings``, String (NodeSettings), transient local."""
+    return TopicSpec("/" + node.strip("/") + SETTINGS_SUFFIX, STRING, qos.LATCHED, qos.LATCHED)
+
+
+#: where the simulator's settings are (what re-simulating a bag starts its simulator with)
+SIMULATOR_SETTINGS = settings_topic(SIMULATOR_NODE)
+
+
 def node_service(node: str, service: str) -> str:
     """A node's own service, e.g. ``node_service("feeder_sim", "change_state")``."""
     return f"/{node}/{service}"
@@ -167,27 +181,33 @@ TRANSITION_EVENT = "transition_event"
 ACCESS: dict[str, NodeAccess] = {
     PLANNER_NODE: NodeAccess(
         PLANNER_NODE,
-        publishes=(LAST_PLAN, PART_OUTLINE),
+        publishes=(LAST_PLAN, PART_OUTLINE, settings_topic(PLANNER_NODE)),
         serves=(PLAN,),
         introspected=(PLAN,),
     ),
     EXECUTOR_NODE: NodeAccess(
         EXECUTOR_NODE,
-        publishes=(JAW_ANGLE_CMD, GRIPPER_COMMAND, EXECUTION_STATUS),
+        publishes=(JAW_ANGLE_CMD, GRIPPER_COMMAND, EXECUTION_STATUS, settings_topic(EXECUTOR_NODE)),
         subscribes=(GRIPPER_STATE,),
         serves=(EXECUTE, CANCEL),
         calls=(PLAN,),
+        introspected=(EXECUTE,),
         lifecycle=True,
     ),
     SIMULATOR_NODE: NodeAccess(
         SIMULATOR_NODE,
-        publishes=(GRIPPER_STATE, JOINT_STATES, PART_POSE, CELL_MARKERS),
+        publishes=(GRIPPER_STATE, JOINT_STATES, PART_POSE, CELL_MARKERS, SIMULATOR_SETTINGS),
         subscribes=(JAW_ANGLE_CMD, GRIPPER_COMMAND),
         serves=(RESET,),
+        introspected=(RESET,),
         lifecycle=True,
     ),
-    RECORDER_NODE: NodeAccess(RECORDER_NODE, subscribes=("*",)),
-    LIVE_VIEW_NODE: NodeAccess(LIVE_VIEW_NODE, subscribes=LIVE_VIEW_TOPICS),
+    RECORDER_NODE: NodeAccess(
+        RECORDER_NODE, publishes=(settings_topic(RECORDER_NODE),), subscribes=("*",)
+    ),
+    LIVE_VIEW_NODE: NodeAccess(
+        LIVE_VIEW_NODE, publishes=(settings_topic(LIVE_VIEW_NODE),), subscribes=LIVE_VIEW_TOPICS
+    ),
     CONTROLLER: NodeAccess(
         "orient_cell_client",
         subscribes=(EXECUTION_STATUS, PART_POSE, LAST_PLAN),

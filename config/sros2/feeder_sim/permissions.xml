@@ -27,6 +27,8 @@
             <topic>rr/feeder_sim/set_parametersReply</topic>
             <topic>rr/feeder_sim/set_parameters_atomicallyReply</topic>
             <topic>rt/cell/markers</topic>
+            <topic>rt/feeder_sim/reset/_service_event</topic>
+            <topic>rt/feeder_sim/settings</topic>
             <topic>rt/feeder_sim/transition_event</topic>
             <topic>rt/gripper/joint_states</topic>
             <topic>rt/gripper/state</topic>

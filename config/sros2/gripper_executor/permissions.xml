@@ -30,6 +30,8 @@
             <topic>rr/gripper_executor/set_parameters_atomicallyReply</topic>
             <topic>rt/gripper/command</topic>
             <topic>rt/gripper/jaw_angle_cmd</topic>
+            <topic>rt/gripper_executor/execute/_service_event</topic>
+            <topic>rt/gripper_executor/settings</topic>
             <topic>rt/gripper_executor/status</topic>
             <topic>rt/gripper_executor/transition_event</topic>
             <topic>rt/parameter_events</topic>

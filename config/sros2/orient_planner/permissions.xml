@@ -24,6 +24,7 @@
             <topic>rt/orient_planner/last_plan</topic>
             <topic>rt/orient_planner/part_outline</topic>
             <topic>rt/orient_planner/plan/_service_event</topic>
+            <topic>rt/orient_planner/settings</topic>
             <topic>rt/parameter_events</topic>
             <topic>rt/ros_discovery_info</topic>
             <topic>rt/rosout</topic>
