@@ -32,6 +32,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/service.py
 	$(BIN)/python bench/cell.py
 	$(BIN)/python bench/recorder.py
+	$(BIN)/python bench/validate.py
 
 # long campaigns (not in make test): all 20 node x phase faults; the soak (see bench/soak.py)
 faults: $(STAMP)
