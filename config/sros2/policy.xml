@@ -8,6 +8,7 @@
             <topic>/orient_planner/last_plan</topic>
             <topic>/orient_planner/part_outline</topic>
             <topic>/orient_planner/plan/_service_event</topic>
+            <topic>/orient_planner/settings</topic>
             <topic>/parameter_events</topic>
             <topic>/ros_discovery_info</topic>
             <topic>/rosout</topic>
@@ -34,6 +35,8 @@
           <topics publish="ALLOW">
             <topic>/gripper/command</topic>
             <topic>/gripper/jaw_angle_cmd</topic>
+            <topic>/gripper_executor/execute/_service_event</topic>
+            <topic>/gripper_executor/settings</topic>
             <topic>/gripper_executor/status</topic>
             <topic>/gripper_executor/transition_event</topic>
             <topic>/parameter_events</topic>
@@ -71,6 +74,8 @@
         <profile ns="/" node="feeder_sim">
           <topics publish="ALLOW">
             <topic>/cell/markers</topic>
+            <topic>/feeder_sim/reset/_service_event</topic>
+            <topic>/feeder_sim/settings</topic>
             <topic>/feeder_sim/transition_event</topic>
             <topic>/gripper/joint_states</topic>
             <topic>/gripper/state</topic>
@@ -106,6 +111,7 @@
       <profiles>
         <profile ns="/" node="cell_recorder">
           <topics publish="ALLOW">
+            <topic>/cell_recorder/settings</topic>
             <topic>/parameter_events</topic>
             <topic>/ros_discovery_info</topic>
             <topic>/rosout</topic>
@@ -130,6 +136,7 @@
       <profiles>
         <profile ns="/" node="cell_live_view">
           <topics publish="ALLOW">
+            <topic>/cell_live_view/settings</topic>
             <topic>/parameter_events</topic>
             <topic>/ros_discovery_info</topic>
             <topic>/rosout</topic>

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from typing import Any, TypeVar
 
 from rcl_interfaces.srv import GetParameters
+from rclpy.parameter import parameter_value_to_python
 
 from orient_msgs_json import (
     Action,
@@ -39,7 +40,7 @@ from orient_msgs_json import (
 )
 from orient_msgs_json.graph import ServiceSpec, node_service
 from orient_planner_pkg.launch.errors import CellCallError, NotReadyError
-from orient_planner_pkg.ros_conversions import pose_yaw
+from orient_planner_pkg.ros_conversions import pose_tilt, pose_yaw
 from orient_planner_pkg.runtime import (
     LifecycleClient,
     NodeThread,
@@ -48,23 +49,36 @@ from orient_planner_pkg.runtime import (
     subscribe_documents,
     subscription,
 )
+from orient_planner_pkg.runtime.carrier import carrier_response_to
 from orient_planner_pkg.runtime.lifecycle import ACTIVE
+from orient_planner_pkg.runtime.services import wait_future
 
 D = TypeVar("D", bound=Document)
+#: how long one parameter request is waited for before it is sent again (s)
+PARAMETER_RETRY_S = 1.5
 
 
 @dataclass(frozen=True)
 class PoseSample:
-    """A part yaw (rad, world) from ``/part/pose`` and its monotonic receive time (s)."""
+    """A part yaw (rad, world) from ``/part/pose``, its monotonic receive time (s), and its
+    tilt (rad; 0: lying flat on its base)."""
 
     yaw: float
     received_at: float
+    tilt: float = 0.0
 
 
 class CellClient:
     """See the module docstring. Use as a context manager (``close()`` on exit)."""
 
-    def __init__(self, domain_id: int, node_name: str = "orient_cell_client") -> None:
+    def __init__(
+        self,
+        domain_id: int,
+        node_name: str = "orient_cell_client",
+        link_timeout: float | None = None,
+    ) -> None:
+        self.link_timeout = link_timeout
+        self._last_state_at: float | None = None
         self._ros = NodeThread(node_name, domain_id=domain_id)
         self.node = self._ros.node
         self._clients: dict[str, ServiceClient] = {}
@@ -73,6 +87,7 @@ class CellClient:
         self._pose: PoseSample | None = None
         self._status_callbacks: list[Callable[[ExecutionStatus], None]] = []
         subscription(self.node, graph.PART_POSE, self._on_pose)
+        subscription(self.node, graph.GRIPPER_STATE, self._on_gripper_state)
         subscribe_documents(
             self.node, graph.EXECUTION_STATUS, ExecutionStatus, self._on_status, on_invalid=_skip
         )
@@ -91,8 +106,16 @@ class CellClient:
 
     def _on_pose(self, msg: Any) -> None:
         with self._pose_lock:
-            self._pose = PoseSample(pose_yaw(msg), time.monotonic())
+            self._pose = PoseSample(pose_yaw(msg), time.monotonic(), pose_tilt(msg))
             self._pose_lock.notify_all()
+
+    def _on_gripper_state(self, _msg: Any) -> None:
+        self._last_state_at = time.monotonic()  # a heartbeat of the cell; never parsed here
+
+    @property
+    def last_gripper_state_at(self) -> float | None:
+        """Monotonic time of the last ``/gripper/state`` message received (None: none yet)."""
+        return self._last_state_at
 
     def _on_status(self, status: ExecutionStatus) -> None:
         for callback in list(self._status_callbacks):
@@ -159,11 +182,75 @@ class CellClient:
         return self.call(graph.RESET, request, SimResetResult, timeout)
 
     def execute(
-        self, plan: PlanResponse, request_id: str | None = None, timeout: float = 300.0
+        self,
+        plan: PlanResponse,
+        request_id: str | None = None,
+        timeout: float = 300.0,
+        link_timeout: float | None = None,
     ) -> ExecuteResult:
-        """Have the executor run ``plan``; bounded by ``timeout`` s."""
+        """Have the executor run ``plan``; bounded by ``timeout`` s.
+
+        The call ends early when the answer cannot come any more:
+
+        - the executor that took the request is gone from the ROS graph (its
+          ``/gripper_executor/status`` publisher dropped; DDS notices a killed process when its
+          lease runs out, 20 s here): code ``executor_lost``, even if a restarted executor is
+          already up (it knows nothing of this request);
+        - with ``link_timeout`` (default: the client's), no ``/gripper/state`` has arrived for
+          that long (the gripper publishes it at 10 Hz or so): the cell or the link to it is
+          down, and DDS drops a reply whose reader it lost meanwhile: code ``link_lost``.
+
+        Raises:
+            CellCallError: unavailable, no answer within ``timeout`` (code ``timeout``),
+                ``executor_lost``, ``link_lost``, an ErrorResponse.
+        """
         request = ExecuteRequest(plan=plan, request_id=request_id)
-        return self.call(graph.EXECUTE, request, ExecuteResult, timeout)
+        link = self.link_timeout if link_timeout is None else link_timeout
+        client = self.client(graph.EXECUTE)
+        start = time.monotonic()
+        deadline = start + timeout
+        wait = timeout if link is None else min(timeout, link)
+        if not client.wait_for_service(wait):
+            raise CellCallError(
+                f"{graph.EXECUTE.name} is not available (waited {wait:g} s)",
+                code="service_unavailable",
+            )
+        executors = self._status_publishers()
+        future = client.send(client.request_message(request))
+        next_check = start + 1.0
+        while not wait_future(future, min(0.2, max(0.0, deadline - time.monotonic()))):
+            now = time.monotonic()
+            heard = max(start, self._last_state_at or start)
+            problem: tuple[str, str] | None = None
+            if link is not None and now - heard > link:
+                problem = (
+                    "link_lost",
+                    f"link lost: no {graph.GRIPPER_STATE.name} from the cell for "
+                    f"{now - heard:.1f} s (link timeout {link:g} s) while executing; the "
+                    "network to the cell or the cell is down",
+                )
+            elif now >= next_check:
+                next_check = now + 1.0
+                if executors and not executors & self._status_publishers():
+                    problem = (
+                        "executor_lost",
+                        f"executor lost: the {graph.EXECUTOR_NODE} that took the request left "
+                        f"the ROS graph {now - start:.1f} s into the execution",
+                    )
+            if problem is None and now >= deadline:
+                problem = ("timeout", f"did not answer within {timeout:g} s")
+            if problem is not None:
+                client.forget(future)
+                raise CellCallError(f"{graph.EXECUTE.name}: {problem[1]}", code=problem[0])
+        try:
+            return carrier_response_to(future.result(), ExecuteResult)
+        except ContractError as err:
+            raise CellCallError(f"{graph.EXECUTE.name}: {err.code}: {err}", code=err.code) from err
+
+    def _status_publishers(self) -> set[bytes]:
+        """GIDs of the publishers of ``/gripper_executor/status`` (one per executor)."""
+        infos = self.node.get_publishers_info_by_topic(graph.EXECUTION_STATUS.name)
+        return {bytes(i.endpoint_gid) for i in infos}
 
     # -- readiness and lifecycle -------------------------------------------------------------
 
@@ -185,6 +272,35 @@ class CellClient:
         except ServiceCallError:
             return False
         return True
+
+    def parameter(self, node: str, name: str, timeout: float = 5.0) -> Any:
+        """The value of ``node``'s parameter ``name`` (None if the node has no such parameter
+        or it is unset).
+
+        Raises:
+            CellCallError: the node did not answer in time.
+        """
+        spec = ServiceSpec(
+            node_service(node, "get_parameters"),
+            "rcl_interfaces/srv/GetParameters",
+            qos.SERVICES_DEFAULT,
+        )
+        deadline = time.monotonic() + timeout
+        while True:
+            # a fresh client's first answer can be lost (rmw_fastrtps drops it while the
+            # client's reader is not matched yet: docs/rclpy-7.1.6.md), so it asks again
+            left = deadline - time.monotonic()
+            try:
+                answer = self.client(spec).call_message(
+                    GetParameters.Request(names=[name]), max(0.0, min(left, PARAMETER_RETRY_S))
+                )
+                break
+            except ServiceCallError as err:
+                if time.monotonic() >= deadline:
+                    raise CellCallError(str(err), code=err.code) from err
+        if not answer.values:
+            return None
+        return parameter_value_to_python(answer.values[0])
 
     def discover(self, services: Sequence[str], timeout: float) -> set[str]:
         """Which of ``services`` the ROS graph shows (servers discovered), polled for up to

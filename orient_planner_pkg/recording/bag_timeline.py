@@ -172,8 +172,8 @@ def bag_info(bag: Bag) -> BagInfo:
         topics.append(TopicLine(topic.name, topic.type_name, len(times), rate))
     distro = bag.metadata.ros_distro if bag.metadata else ""
     return BagInfo(
-        path=str(bag.path),
-        size_bytes=bag.path.stat().st_size,
+        path=", ".join(str(f) for f in bag.files),
+        size_bytes=sum(f.stat().st_size for f in bag.files),
         ros_distro=distro,
         start_ns=bag.start_ns,
         end_ns=bag.end_ns,
@@ -309,7 +309,7 @@ def _message_events(
     return events, poses
 
 
-def _execution_starts(bag: Bag, decoders: Decoders) -> list[int]:
+def execution_starts(bag: Bag, decoders: Decoders) -> list[int]:
     """Log times (ns) at which the executor starts an execution: its status says ``starting``,
     or names a new ``request_id``, or its step falls back to 0."""
     topic = graph.EXECUTION_STATUS.name
@@ -364,7 +364,7 @@ def build_timeline(bag: Bag, decoders: Decoders | None = None) -> list[Trial]:
     markers = sorted(
         [c.request_time_ns for c in resets]
         or [c.request_time_ns for c in executes]
-        or _execution_starts(bag, dec)
+        or execution_starts(bag, dec)
         or [c.request_time_ns for c in plans]
     )
     setup = not markers or markers[0] > t0
