@@ -19,7 +19,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from orient_msgs_json import STEP_OPS, Part
+from orient_msgs_json import STEP_OPS
 from orient_planner_pkg.validation.job import ValidationJob
 from orient_planner_pkg.validation.outcomes import CODE, FAULT_CAUSE, Cause, Outcomes, judge
 from orient_planner_pkg.validation.sampling import Instances
@@ -56,7 +56,8 @@ def preflight(job: ValidationJob) -> None:
 
     try:
         settings = job_settings(job)
-        body = part_body(job.part, thickness=settings.part_thickness, density=1000.0)
+        nominal = replace(job.part, thickness=None)
+        body = part_body(nominal, thickness=settings.part_thickness, density=settings.part_density)
     except SimError as err:
         raise InvalidJobError(err.message, field=err.field) from err
     k = job.part.metres_per_unit
@@ -114,10 +115,12 @@ def _trial(
     job: ValidationJob, inst: Instances, k: int, settings: SimSettings
 ) -> tuple[Cause, float]:
     """(cause, final yaw): ``ok`` here means only "completed"; the caller judges the yaw."""
-    doc = Part(
+    # the nominal document's mass or density stay; its thickness is the job's (the settings')
+    doc = replace(
+        job.part,
         vertices=tuple((float(x), float(y)) for x, y in inst.outline[k]),
-        units=job.part.units,
         center_of_mass=(float(inst.com[k, 0]), float(inst.com[k, 1])),
+        thickness=None,
         name=job.part_name,
     )
     com = doc.center_of_mass_m() or (0.0, 0.0)  # given just above, so never the default

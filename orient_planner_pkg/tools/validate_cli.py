@@ -54,6 +54,8 @@ FAST_PHYSICS: dict[str, float] = {
     "settle_time": 0.08,
 }
 PART_SUFFIXES = (".json", ".dxf", ".svg")
+#: Thickness (m) of a part whose file gives none, without --thickness.
+DEFAULT_THICKNESS = 0.01
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -123,9 +125,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument(
         "--thickness",
         type=float,
-        default=10.0,
+        default=None,
         metavar="MM",
-        help="part thickness in mm (default 10)",
+        help="part thickness in mm (default: the part file's own, else 10)",
     )
     parser.add_argument("--samples", type=int, required=True, metavar="N")
     parser.add_argument(
@@ -234,20 +236,22 @@ class Options:
     com_tolerance: float
     jaw_friction: Span
     table_friction: Span
-    thickness: float
+    thickness: float | None
     yaw_tolerance: float
     samples: int
     seed: int
     mode: str
     overrides: tuple[tuple[str, float], ...]
 
-    def job_options(self) -> dict[str, Any]:
+    def job_options(self, part: Part) -> dict[str, Any]:
+        """The ValidationJob options for ``part``: ``--thickness``, else the part's own."""
+        thickness = self.thickness if self.thickness is not None else part.thickness_m()
         return {
             "vertex_tolerance": self.tolerance,
             "com_tolerance": self.com_tolerance,
             "jaw_friction": self.jaw_friction,
             "table_friction": self.table_friction,
-            "thickness": self.thickness,
+            "thickness": DEFAULT_THICKNESS if thickness is None else thickness,
             "yaw_tolerance": self.yaw_tolerance,
             "samples": self.samples,
             "seed": self.seed,
@@ -257,14 +261,14 @@ class Options:
 
 
 def _options(args: argparse.Namespace) -> Options:
-    if not math.isfinite(args.thickness):
+    if args.thickness is not None and not math.isfinite(args.thickness):
         raise InvalidJobError("--thickness must be finite")
     return Options(
         tolerance=float(args.tolerance),
         com_tolerance=float(args.com_tolerance),
         jaw_friction=_span(args.friction, "--friction"),
         table_friction=_span(args.table_friction, "--table-friction"),
-        thickness=float(args.thickness) / 1e3,
+        thickness=None if args.thickness is None else float(args.thickness) / 1e3,
         yaw_tolerance=math.radians(float(args.yaw_tolerance)),
         samples=int(args.samples),
         seed=int(args.seed),
@@ -282,10 +286,10 @@ def make_job(
             raise InvalidJobError(
                 f"--action {action} but the plan is a {given.action.value} plan", field="action"
             )
-        return job_for_plan(doc, given, **options.job_options())
+        return job_for_plan(doc, given, **options.job_options(doc))
     act = Action.parse(action or Action.SQUEEZE.value)
     # checked before planning, so a tolerance as large as the part is named as such
-    ValidationJob(doc, act, (0.0,), ((0.0, 0.0),), **options.job_options())
+    ValidationJob(doc, act, (0.0,), ((0.0, 0.0),), **options.job_options(doc))
     planned = plan(
         doc.vertices,
         act,
@@ -293,7 +297,7 @@ def make_job(
         vertex_tolerance=0.0 if nominal else options.tolerance,
         com_tolerance=0.0 if nominal else options.com_tolerance,
     )
-    return job_for_plan(doc, planned, **options.job_options())
+    return job_for_plan(doc, planned, **options.job_options(doc))
 
 
 def _import_pybullet_quietly() -> None:

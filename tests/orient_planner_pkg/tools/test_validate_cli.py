@@ -208,3 +208,15 @@ def test_the_ray_backend_starts_ray_here_and_gives_the_local_digest() -> None:
     local = run(*common)
     assert json.loads(on_ray.stdout)["digest"] == json.loads(local.stdout)["digest"]
     assert json.loads(on_ray.stdout)["backend"] == "ray"
+
+
+def test_the_part_files_own_thickness_is_used_unless_thickness_is_given(tmp_path: Path) -> None:
+    part = tmp_path / "thick.json"
+    doc = json.loads(builtin_part_path("rectangle").read_text())
+    doc["thickness"] = 25
+    part.write_text(json.dumps(doc))
+    own = run(str(part), "--mode", "math", "--samples", "10", "--json")
+    assert own.returncode == 0, own.stderr
+    assert json.loads(own.stdout)["thickness_m"] == pytest.approx(0.025)
+    given = run(str(part), "--mode", "math", "--samples", "10", "--thickness", "5", "--json")
+    assert json.loads(given.stdout)["thickness_m"] == pytest.approx(0.005)
