@@ -11,6 +11,7 @@ import multiprocessing
 import os
 import socket
 import sys
+import threading
 import time
 from collections.abc import Callable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
@@ -105,13 +106,21 @@ def run_job(
     return Outcomes.concat(results)
 
 
+def start_method() -> str:
+    """``fork`` when this process has one thread (workers start at once with its imports; the
+    command line never holds a pybullet connection before the fork); else ``forkserver``,
+    since forking a process whose other threads may hold locks (rclpy executors, Ray's
+    threads) can deadlock the child; ``spawn`` where neither exists."""
+    methods = multiprocessing.get_all_start_methods()
+    if "fork" in methods and threading.active_count() == 1:
+        return "fork"
+    return "forkserver" if "forkserver" in methods else "spawn"
+
+
 def _process_chunks(
     job: ValidationJob, chunks: list[tuple[int, int]], workers: int
 ) -> Iterator[Outcomes]:
-    # fork: workers start at once with the parent's imports (nothing here holds a pybullet
-    # connection or a thread pool before the fork); spawn where fork does not exist.
-    methods = multiprocessing.get_all_start_methods()
-    context = multiprocessing.get_context("fork" if "fork" in methods else "spawn")
+    context = multiprocessing.get_context(start_method())
     with ProcessPoolExecutor(max_workers=min(workers, len(chunks)), mp_context=context) as pool:
         pending: set[Future[Outcomes]] = {pool.submit(run_chunk, job, a, b) for a, b in chunks}
         try:

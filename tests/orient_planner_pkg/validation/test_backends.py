@@ -47,6 +47,24 @@ def test_one_worker_two_processes_and_any_chunk_size_give_the_same_outcomes() ->
     assert list(two.index) == list(range(job.samples))
 
 
+def test_with_other_threads_running_the_workers_start_from_a_forkserver_and_agree() -> None:
+    import threading
+
+    from orient_planner_pkg.validation.backends import start_method
+
+    job = _math_job(samples=1500)
+    alone = run_job(job, workers=1)
+    stop = threading.Event()
+    thread = threading.Thread(target=stop.wait, daemon=True)
+    thread.start()
+    try:
+        assert start_method() == "forkserver"
+        assert run_job(job, workers=2, chunk_size=400).digest() == alone.digest()
+    finally:
+        stop.set()
+        thread.join(timeout=5)
+
+
 def test_another_seed_gives_other_instances() -> None:
     assert (
         run_job(_math_job(seed=5), workers=1).digest()
