@@ -32,7 +32,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from orient_msgs_json import Action
+from orient_msgs_json import Action, graph
 from orient_planner_pkg.launch.cell import (
     cell_session,
     default_children,
@@ -74,7 +74,7 @@ def _flood(domain_id: int, requests: int, out: str, deadline: float) -> None:
     latencies: list[float] = []
     failures: list[str] = []
     with CellClient(domain_id, node_name="soak_flood") as client:
-        client.discover(["/orient_planner/plan"], 30.0)
+        client.discover([graph.PLAN.name], 30.0)
         for i in range(requests):
             if time.time() >= deadline:
                 break
