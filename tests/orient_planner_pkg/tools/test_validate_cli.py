@@ -197,3 +197,26 @@ def test_a_part_too_large_for_the_jaws_is_refused_before_any_trial(tmp_path: Pat
     done = run(str(big), "--samples", "10")
     assert done.returncode == 2
     assert done.stderr.startswith("error: the part reaches 0.239 m from the wrist")
+
+
+def test_the_ray_backend_starts_ray_here_and_gives_the_local_digest() -> None:
+    pytest.importorskip("ray", reason="Ray is not installed (it is in the test extras)")
+    common = ("fourgon", "--mode", "math", "--samples", "3000", "--tolerance", "0.3", "--json")
+    on_ray = run(*common, "--backend", "ray", "--workers", "2", timeout=240)
+    assert on_ray.returncode == 0, on_ray.stderr
+    assert on_ray.stderr == ""
+    local = run(*common)
+    assert json.loads(on_ray.stdout)["digest"] == json.loads(local.stdout)["digest"]
+    assert json.loads(on_ray.stdout)["backend"] == "ray"
+
+
+def test_the_part_files_own_thickness_is_used_unless_thickness_is_given(tmp_path: Path) -> None:
+    part = tmp_path / "thick.json"
+    doc = json.loads(builtin_part_path("rectangle").read_text())
+    doc["thickness"] = 25
+    part.write_text(json.dumps(doc))
+    own = run(str(part), "--mode", "math", "--samples", "10", "--json")
+    assert own.returncode == 0, own.stderr
+    assert json.loads(own.stdout)["thickness_m"] == pytest.approx(0.025)
+    given = run(str(part), "--mode", "math", "--samples", "10", "--thickness", "5", "--json")
+    assert json.loads(given.stdout)["thickness_m"] == pytest.approx(0.005)
