@@ -5,8 +5,11 @@ services), then one timeline per trial (plan requested, gripper commands and ack
 faults, final pose against prediction). ``--plot`` also draws jaw angle, jaw gap and part yaw
 against time. ``--json`` prints the same as one JSON document instead. ``--repair OUT`` first
 rewrites a bag whose recorder was killed (no summary) into a complete one at OUT and reports on
-that. Exit codes: 0 ok, 2 the bag cannot be read: it is damaged, or truncated (a recorder
-killed mid-write: ``--repair`` keeps what it holds), with one line on stderr.
+that. A recording whose recorder was restarted (``BAG``, ``<stem>.restart1.mcap``…, and their
+splits) is read as one bag: its pieces left by a killed recorder are read up to their last
+complete record. Exit codes: 0 ok, 2 the bag cannot be read: it is damaged, or a single file
+that is truncated (a recorder killed mid-write: ``--repair`` keeps what it holds), with one line
+on stderr.
 """
 
 from __future__ import annotations
@@ -20,7 +23,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from orient_msgs_json.errors import quoted
-from orient_planner_pkg.recording.bag_reader import Decoders, read_bag, truncated_message
+from orient_planner_pkg.recording.bag_reader import Decoders, truncated_message
 from orient_planner_pkg.recording.bag_repair import repair_bag
 from orient_planner_pkg.recording.bag_timeline import (
     bag_info,
@@ -29,6 +32,7 @@ from orient_planner_pkg.recording.bag_timeline import (
     format_timeline,
 )
 from orient_planner_pkg.recording.errors import BagReadError, RecordingError
+from orient_planner_pkg.recording.pieces import read_recording
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -53,8 +57,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             repaired = repair_bag(path, args.repair)
             print(f"repaired {path} -> {args.repair}: {repaired.message_count} messages\n")
             path = args.repair
-        bag = read_bag(path)
-        if bag.truncated and args.repair is None:
+        bag = read_recording(path)
+        # A restarted recorder's earlier pieces end where it was killed: expected, and read up
+        # to their last record. A lone truncated file is refused, naming the repair.
+        if bag.truncated and len(bag.files) == 1 and args.repair is None:
             raise BagReadError(truncated_message(bag))
         decoders = Decoders(bag)
         info = bag_info(bag)
