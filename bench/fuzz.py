@@ -49,6 +49,8 @@ sys.path.insert(0, str(ROOT / "tests"))
 import hostile_inputs as hi  # noqa: E402
 from ros_helpers import next_domain_id, ros_env  # noqa: E402
 
+from orient_msgs_json import graph  # noqa: E402
+
 GOOD = json.dumps(
     {"part": {"vertices": [[-42, -41], [48, -41], [39, 25], [-34, 59]]}, "action": "push_grasp"}
 )
@@ -118,10 +120,11 @@ class Client:
 
     def service_client(self) -> Any:
         from diagnostic_msgs.srv import AddDiagnostics
-        from rclpy.qos import QoSProfile, ReliabilityPolicy
 
-        qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
-        client = self.node.create_client(AddDiagnostics, "/orient_planner/plan", qos_profile=qos)
+        from orient_planner_pkg.runtime.qos import qos_profile
+
+        qos = qos_profile(graph.PLAN.qos)
+        client = self.node.create_client(AddDiagnostics, graph.PLAN.name, qos_profile=qos)
         if not client.wait_for_service(timeout_sec=60.0):
             raise SystemExit("the planner did not come up")
         return client
