@@ -205,8 +205,14 @@ def main() -> int:
         flooding = threading.Event()
         flooding.set()
 
+        answered = [0]
+        rss_trace: list[tuple[int, float]] = []  # (hostile requests answered, RSS MB)
+
         def flood(c: Any, part: list[str]) -> None:
             for text in part:
+                answered[0] += 1
+                if answered[0] % 500 == 0:
+                    rss_trace.append((answered[0], round(rss_mb(node.pid), 1)))
                 try:
                     response, _ms = call(c, text)
                     codes[judge(text, response)] += 1
@@ -261,6 +267,7 @@ def main() -> int:
         "answers_after": bool(after.success),
         "rss_before_mb": round(rss_before, 1),
         "rss_after_mb": round(rss_after, 1),
+        "rss_trace_mb": rss_trace,
         "quiet_p50_ms": round(statistics.median(quiet), 2),
         "quiet_p99_ms": round(pct(quiet, 99), 2),
         "flood_good_calls": len(during),
