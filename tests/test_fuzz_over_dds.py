@@ -243,12 +243,20 @@ def test_hostile_gripper_topics_fault_the_simulator_and_a_reset_recovers_it(cell
     # the simulator reports the bad input as a fault with a code
     wait_for(lambda: any('"fault"' in s and "bad_command" in s for s in cell.states), 30.0)
     cell.alive()
-    # and after a reset the cell runs a plan again
-    reset = cell.call(graph.RESET.name, json.dumps(example("sim_reset_request")))
-    assert reset.success, reset.message
-    execute = cell.call(graph.EXECUTE.name, json.dumps(example("execute_request")), 180.0)
-    assert execute.success, execute.message
-    assert contracts.ExecuteResult.from_json(execute.message).ok
+    # and after a reset the cell runs a plan again. The last hostile messages may still be on
+    # their way (a reliable queue of 50 on each side) and fault it again after the reset: a
+    # legitimate answer, so the reset and the plan get three tries, 2 s apart
+    results = []
+    for _ in range(3):
+        time.sleep(2.0)
+        reset = cell.call(graph.RESET.name, json.dumps(example("sim_reset_request")))
+        assert reset.success, reset.message
+        execute = cell.call(graph.EXECUTE.name, json.dumps(example("execute_request")), 180.0)
+        assert execute.success, execute.message
+        results.append(contracts.ExecuteResult.from_json(execute.message))
+        if results[-1].ok:
+            break
+    assert results[-1].ok, [r.message for r in results]
 
 
 def test_after_the_fuzzing_every_node_still_answers(cell: Cell) -> None:
