@@ -101,11 +101,14 @@ def frontier(f: BandedStepFunction, order: int) -> Frontier:
     buckets = BUCKETS_PER_STEP * m
     scale = buckets / x_max if x_max > 0 else 0.0
     best = np.full(buckets + 2, -np.inf)
+    # One set of chunk buffers, reused: every pass is a few in-place array operations.
+    x_buf = np.empty((rows, m))
+    w_buf = np.empty((rows, m))
+    k_buf = np.empty((rows, m), dtype=np.intp)
     for first in range(1, r, rows):
         last = min(r, first + rows)
-        x = hi_rows[first - 1 : last - 1] - lo0
-        w = a_rows[first:last] - b0
-        np.maximum.at(best, _bucket(x, scale, buckets).ravel(), w.ravel())
+        x, w, k = _chunk(hi_rows, a_rows, lo0, b0, first, last, scale, buckets, x_buf, w_buf, k_buf)
+        np.maximum.at(best, k.ravel(), w.ravel())
     # below[k]: the widest interval in any bucket strictly below k.
     below = np.empty_like(best)
     below[0] = -np.inf
@@ -113,18 +116,39 @@ def frontier(f: BandedStepFunction, order: int) -> Frontier:
     xs, ws, ps = [], [], []
     for first in range(1, r, rows):
         last = min(r, first + rows)
-        x = (hi_rows[first - 1 : last - 1] - lo0).ravel()
-        w = (a_rows[first:last] - b0).ravel()
-        keep = np.flatnonzero(w > below[_bucket(x, scale, buckets)])
-        xs.append(x[keep])
-        ws.append(w[keep])
+        x, w, k = _chunk(hi_rows, a_rows, lo0, b0, first, last, scale, buckets, x_buf, w_buf, k_buf)
+        keep = np.flatnonzero(w.ravel() > below[k.ravel()])
+        xs.append(x.ravel()[keep])
+        ws.append(w.ravel()[keep])
         ps.append(keep + (first - 1) * m)
     return _pareto(np.concatenate(xs), np.concatenate(ws), np.concatenate(ps), m)
 
 
-def _bucket(x: FloatArray, scale: float, buckets: int) -> IntArray:
-    # Image widths are ≥ 0 up to rounding; clip keeps the index valid either way.
-    return np.asarray(np.clip(x * scale, 0, buckets + 1).astype(np.intp), dtype=np.intp)
+def _chunk(
+    hi_rows: FloatArray,
+    a_rows: FloatArray,
+    lo0: FloatArray,
+    b0: FloatArray,
+    first: int,
+    last: int,
+    scale: float,
+    buckets: int,
+    x_buf: FloatArray,
+    w_buf: FloatArray,
+    k_buf: IntArray,
+) -> tuple[FloatArray, FloatArray, IntArray]:
+    """``x``, ``w`` and the bucket of the intervals of ``ℓ = first … last − 1`` steps (rows of
+    the buffers, overwritten)."""
+    n = last - first
+    x, w, k = x_buf[:n], w_buf[:n], k_buf[:n]
+    np.subtract(hi_rows[first - 1 : last - 1], lo0, out=x)
+    np.subtract(a_rows[first:last], b0, out=w)
+    np.multiply(x, scale, out=k, casting="unsafe")  # truncates toward zero
+    # Image widths are ≥ 0 up to rounding and at most x_max; the bounds keep the index valid
+    # either way (integer min/max, cheaper than a float clip).
+    np.maximum(k, 0, out=k)
+    np.minimum(k, buckets + 1, out=k)
+    return x, w, k
 
 
 def _pareto(x: FloatArray, w: FloatArray, pos: IntArray, m: int) -> Frontier:
