@@ -71,9 +71,8 @@ PARTS = {
 @dataclass(frozen=True)
 class ClientJob:
     part: str
-    calls: int | None  # None: until stop_at
-    stop_at: float | None  # time.time() deadline for open-ended background clients
-    start_at: float  # time.time() at which to begin, so all clients start together
+    calls: int | None  # None: for duration_s
+    duration_s: float | None  # how long an open-ended (background) client calls
 
 
 def spin_until_done(executor: Any, future: Any, timeout: float) -> None:
@@ -91,8 +90,11 @@ def spin_until_done(executor: Any, future: Any, timeout: float) -> None:
         executor.spin_once(timeout_sec=min(left, 1.0))
 
 
-def client_process(domain_id: int, job: ClientJob, out: Any) -> None:
-    """One client: its own context and node; sends ``job`` and puts its latencies on ``out``."""
+def client_process(domain_id: int, job: ClientJob, out: Any, ready: Any, go: Any) -> None:
+    """One client: its own context and node; sends ``job`` and puts its latencies on ``out``.
+
+    It says ``ready`` once warmed up and starts when ``go`` (a shared start time) is set, so all
+    clients of a scenario call at once however long each took to start on a loaded machine."""
     os.environ["ROS_DOMAIN_ID"] = str(domain_id)
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     import rclpy
@@ -116,13 +118,17 @@ def client_process(domain_id: int, job: ClientJob, out: Any) -> None:
             raise RuntimeError("planner service not available")
         for _ in range(3):  # warm up this client's path
             spin_until_done(executor, client.send(request), 60.0)
-        while time.time() < job.start_at:
+        ready.put(os.getpid())
+        while go.value == 0.0:
+            time.sleep(0.005)
+        while time.time() < go.value:
             time.sleep(0.001)
         t_first = time.time()
+        stop_at = None if job.duration_s is None else t_first + job.duration_s
         while True:
             if job.calls is not None and len(latencies) + errors >= job.calls:
                 break
-            if job.stop_at is not None and time.time() >= job.stop_at:
+            if stop_at is not None and time.time() >= stop_at:
                 break
             n_call += 1
             request = replace(request, request_id=f"{os.getpid()}-{n_call}")
@@ -183,10 +189,14 @@ def run_scenario(
 ) -> list[Row]:
     """Run every job in its own process; one Row per part that had a client."""
     ctx = mp.get_context("spawn")
-    out = ctx.Queue()
-    procs = [ctx.Process(target=client_process, args=(domain_id, j, out)) for j in jobs]
+    out, ready = ctx.Queue(), ctx.Queue()
+    go = ctx.Value("d", 0.0)
+    procs = [ctx.Process(target=client_process, args=(domain_id, j, out, ready, go)) for j in jobs]
     for p in procs:
         p.start()
+    for _ in procs:
+        ready.get(timeout=300)
+    go.value = time.time() + 0.2
     results = [out.get(timeout=600) for _ in procs]
     time.sleep(0.5)  # the node logs after answering
     for p in procs:
@@ -215,11 +225,14 @@ def run_scenario(
     return rows
 
 
-def start_planner(domain_id: int, log_path: str) -> subprocess.Popen[bytes]:
+def start_planner(
+    domain_id: int, log_path: str, params: Sequence[str] = ()
+) -> subprocess.Popen[bytes]:
     env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
     log = open(log_path, "wb")  # noqa: SIM115 (the node writes it until it exits)
+    ros_args = ["--ros-args", *(x for p in params for x in ("-p", p))] if params else []
     return subprocess.Popen(
-        [sys.executable, "-m", "orient_planner_pkg.nodes.planner_node"],
+        [sys.executable, "-m", "orient_planner_pkg.nodes.planner_node", *ros_args],
         env=env,
         stdout=log,
         stderr=subprocess.STDOUT,
@@ -229,7 +242,7 @@ def start_planner(domain_id: int, log_path: str) -> subprocess.Popen[bytes]:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer calls")
-    parser.add_argument("--server-log", help="write the planner node's output here")
+    parser.add_argument("--server-log", help="directory for the planner nodes' logs")
     parser.add_argument("--only", help="run only the scenarios whose name contains this")
     args = parser.parse_args(argv)
     n_seq = 200 if args.quick else 1000
@@ -238,14 +251,11 @@ def main(argv: list[str] | None = None) -> int:
     side_s = 8.0 if args.quick else 20.0
 
     def fixed(part: str, calls: int, clients: int = 1) -> list[ClientJob]:
-        t = time.time() + 4.0  # clients need ~2 s to start and warm up
-        return [ClientJob(part, calls, None, t) for _ in range(clients)]
+        return [ClientJob(part, calls, None) for _ in range(clients)]
 
     def beside(big: str, n_big_clients: int) -> list[ClientJob]:
-        t = time.time() + 4.0
-        end = t + side_s
-        return [ClientJob("4-gon", None, end, t)] + [
-            ClientJob(big, None, end, t) for _ in range(n_big_clients)
+        return [ClientJob("4-gon", None, side_s)] + [
+            ClientJob(big, None, side_s) for _ in range(n_big_clients)
         ]
 
     scenarios: list[tuple[str, Any, str]] = [
@@ -256,24 +266,46 @@ def main(argv: list[str] | None = None) -> int:
         ("4-gon beside 3 1001-gon clients", lambda: beside("1001-gon", 3), "4-gon"),
         ("4-gon beside a 100k-gon client", lambda: beside("100k-gon", 1), "4-gon"),
     ]
-    domain_id = 1 + (os.getpid() * 7) % 101
-    log_path = args.server_log or os.path.join(
-        tempfile.gettempdir(), f"bench-service-planner-{os.getpid()}.log"
-    )
-    server = start_planner(domain_id, log_path)
+    base_domain = 1 + (os.getpid() * 7) % 101
+    log_dir = args.server_log or tempfile.gettempdir()
+    # Two nodes, each in its own domain: the default one (large parts in a worker process) and
+    # one that plans every request on its threads (the node before issue 14). Scenarios that
+    # compare them run on both, one after the other, in this run.
+    nodes = {
+        "worker process": (base_domain, ()),
+        "threads only": (base_domain + 1, ("planning_processes:=0",)),
+    }
+    compared = {"4-gon, sequential", "4-gon beside 3 1001-gon clients"}
+    servers: dict[str, tuple[int, str, subprocess.Popen[bytes]]] = {}
+    for label, (domain, params) in nodes.items():
+        log_path = os.path.join(
+            log_dir, f"bench-service-{label.replace(' ', '-')}-{os.getpid()}.log"
+        )
+        servers[label] = (domain, log_path, start_planner(domain, log_path, params))
     rows: list[Row] = []
+    codes = {}
     try:
         for name, jobs, measured in scenarios:
             if args.only and args.only not in name:
                 continue
-            rows += run_scenario(domain_id, name, jobs(), measured, log_path)
+            for label, (domain, log_path, _proc) in servers.items():
+                if label != "worker process" and name not in compared:
+                    continue
+                rows += [
+                    replace(r, scenario=f"{r.scenario} [{label}]")
+                    for r in run_scenario(domain, name, jobs(), measured, log_path)
+                ]
     finally:
-        server.send_signal(signal.SIGTERM)
-        code = server.wait(30)
+        for _d, _l, proc in servers.values():
+            proc.send_signal(signal.SIGTERM)
+        for label, (_d, _l, proc) in servers.items():
+            codes[label] = proc.wait(30)
+    code = ", ".join(f"{k}: {v}" for k, v in codes.items())
+    log_path = log_dir
     load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
     print(
-        f"planner node exit code after SIGTERM: {code}; {os.cpu_count()} CPUs; "
-        f"load average at the end {load}; action {ACTION}; node log {log_path}"
+        f"planner nodes' exit codes after SIGTERM: {code}; {os.cpu_count()} CPUs; "
+        f"load average at the end {load}; action {ACTION}; node logs in {log_path}"
     )
     print()
     print(

@@ -27,6 +27,10 @@ orient_planner:
     verify_plans: true
     # Worker threads: how many requests are planned at once; 1..64; read-only
     planning_threads: 4
+    # Worker processes for large parts (0: plan every request on the planning threads); 0..64; read-only
+    planning_processes: 1
+    # Outlines with more vertices than this are planned in a worker process, so they never hold the node's interpreter lock against small requests; 3..10000000; read-only
+    large_part_vertices: 200
 
 # gripper executor (orient_planner_pkg executor): runs plans on the gripper; managed
 gripper_executor:

@@ -47,7 +47,12 @@ def cell_parameters() -> tuple[NodeParameters, ...]:
         NodeParameters(
             graph.PLANNER_NODE,
             "planner (orient_planner_pkg planner): the plan service",
-            (*planner_service.SETTINGS, planner_service.THREADS),
+            (
+                *planner_service.SETTINGS,
+                planner_service.THREADS,
+                planner_service.PROCESSES,
+                planner_service.LARGE_PART,
+            ),
         ),
         NodeParameters(
             graph.EXECUTOR_NODE,

@@ -4,10 +4,14 @@ Serves ``/orient_planner/plan`` (carrier: PlanRequest → PlanResponse or ErrorR
 introspection on (contents), so every call also appears on ``…/plan/_service_event``. Publishes
 the last plan (latched) on ``/orient_planner/last_plan`` (the answer's own JSON) and that part's
 hull on ``/orient_planner/part_outline`` (``PolygonStamped``, metres, frame ``part``).
-Parameters: :data:`~.planner_service.SETTINGS` and ``planning_threads``.
+Parameters: :data:`~.planner_service.SETTINGS`, ``planning_threads``, ``planning_processes`` and
+``large_part_vertices``.
 
 Requests are planned on the ``planning_threads`` worker threads of a MultiThreadedExecutor, and
-each answer leaves from its worker, so a huge part does not hold up small ones. The log line and
+each answer leaves from its worker, so a huge part does not hold up small ones. An outline of more
+than ``large_part_vertices`` vertices is planned in one of ``planning_processes`` worker
+processes instead (:mod:`.plan_workers`): threads share one interpreter lock, and a long plan on
+a thread would slow every small request beside it. The log line and
 the two publications of a request are made by a reporter thread after its answer (rclpy's logger
 inspects the caller's frame, and publishing takes time; neither should delay the answer).
 """
@@ -15,16 +19,19 @@ inspects the caller's frame, and publishing takes time; neither should delay the
 from __future__ import annotations
 
 import sys
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import replace
 
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
-from orient_msgs_json import ACTIONS, PlanRequest, PlanResponse, graph
+from orient_msgs_json import ACTIONS, ErrorResponse, PlanRequest, PlanResponse, graph
+from orient_planner_pkg.nodes.plan_workers import PlanWorkers
 from orient_planner_pkg.nodes.planner_service import (
     CORE_FIELD_POINTERS,
+    LARGE_PART,
+    PROCESSES,
     SETTINGS,
     THREADS,
     WARM_UP,
@@ -51,7 +58,10 @@ class PlannerNode(Node):
     def __init__(self) -> None:
         super().__init__(graph.PLANNER_NODE)
         self.settings = settings_as(PlannerSettings, declare_settings(self, SETTINGS))
-        self.threads = int(declare_settings(self, [THREADS])["planning_threads"])
+        fixed = declare_settings(self, [THREADS, PROCESSES, LARGE_PART])
+        self.threads = int(fixed["planning_threads"])
+        self.large_part = int(fixed["large_part_vertices"])
+        self._workers = PlanWorkers(int(fixed["planning_processes"]))
         self.add_post_set_parameters_callback(self._reread)
         self._reporter = ThreadPoolExecutor(1, thread_name_prefix="orient_planner-report")
         self._last_plan = publisher(self, graph.LAST_PLAN)
@@ -59,11 +69,14 @@ class PlannerNode(Node):
         for action in ACTIONS:
             warm = replace(self.settings, default_action=action)
             PlanResponse.from_json(answer(PlanRequest.from_json(WARM_UP), warm).to_json())
+            if self._workers.processes:
+                # start the workers now (a spawned interpreter takes a second to import)
+                self._workers.submit(PlanRequest.from_json(WARM_UP), warm).result(timeout=120)
         serve_documents(
             self,
             graph.PLAN,
             PlanRequest,
-            lambda request: answer(request, self.settings),
+            self._handle,
             max_bytes=lambda: self.settings.max_request_bytes,
             pointers=CORE_FIELD_POINTERS,
             introspection=True,
@@ -71,8 +84,16 @@ class PlannerNode(Node):
         )
         shown = ", ".join(f"{k}={v}" for k, v in vars(self.settings).items())
         self.get_logger().info(
-            f"serving {graph.PLAN.name} ({self.threads} planning threads, {shown})"
+            f"serving {graph.PLAN.name} ({self.threads} planning threads, "
+            f"{self._workers.processes} worker processes for outlines of more than "
+            f"{self.large_part} vertices, {shown})"
         )
+
+    def _handle(self, request: PlanRequest) -> PlanResponse | Future[PlanResponse | ErrorResponse]:
+        settings = self.settings  # one read: the whole request sees the same settings
+        if self._workers.processes and len(request.part.vertices) > self.large_part:
+            return self._workers.submit(request, settings)
+        return answer(request, settings)
 
     def _reread(self, _params: list[Parameter]) -> None:
         # one reference swap: a request sees the old settings or the new, never a mix
@@ -99,6 +120,7 @@ class PlannerNode(Node):
     def close(self) -> int:
         """Finish the queued log lines and publications (run_node has waited for the plans in
         progress)."""
+        self._workers.close()
         self._reporter.shutdown(wait=True)
         return 0
 

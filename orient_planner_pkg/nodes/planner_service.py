@@ -38,6 +38,23 @@ THREADS = Setting(
     high=64,
     read_only=True,
 )
+PROCESSES = Setting(
+    "planning_processes",
+    1,
+    "Worker processes for large parts (0: plan every request on the planning threads).",
+    low=0,
+    high=64,
+    read_only=True,
+)
+LARGE_PART = Setting(
+    "large_part_vertices",
+    200,
+    "Outlines with more vertices than this are planned in a worker process, so they never "
+    "hold the node's interpreter lock against small requests.",
+    low=3,
+    high=10_000_000,
+    read_only=True,
+)
 #: a tiny request, answered once per action at start-up (imports, schema validators)
 WARM_UP = '{"part":{"vertices":[[0,0],[2,0],[0,1]]}}'
 #: the core names fields of its own arguments; in a PlanRequest they live here

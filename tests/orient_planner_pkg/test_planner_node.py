@@ -5,10 +5,12 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import os
 import signal
 import threading
 import time
 from collections.abc import Iterator
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -432,6 +434,51 @@ def test_a_huge_part_does_not_hold_up_small_requests(planner: Planner) -> None:
     assert big.result().final_orientations
     assert all(f.result() for f in small)
     assert finished_while_big_ran.is_set(), "small requests waited for the huge one"
+
+
+def _children(pid: int) -> list[int]:
+    out = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:  # the process ended while we looked
+            continue
+        if int(fields[1]) == pid:
+            out.append(int(stat.parent.name))
+    return out
+
+
+def test_a_large_part_is_planned_in_a_worker_process_and_equals_the_in_process_plan(
+    planner: Planner,
+) -> None:
+    # 401 vertices: above large_part_vertices (200), so a worker process plans it
+    part = [tuple(v) for v in ellipse(401)]
+    assert _children(planner.process.proc.pid), "the node started no worker process"
+    for action in ("squeeze", "push_grasp"):
+        remote = planner.client.plan(part, action, timeout=CALL_TIMEOUT)
+        assert same_plan(remote) == same_plan(plan(part, action))
+    # a refusal made in the worker comes back with its code and field
+    with pytest.raises(contracts.RemoteError) as info:
+        planner.client.plan(part, "squeeze", timeout=CALL_TIMEOUT, min_margin=1.5)
+    assert (info.value.code, info.value.pointer) == ("margin_unreachable", "/min_margin")
+    assert info.value.details["best_margin"] > 0
+
+
+def test_a_killed_worker_process_fails_only_its_request_and_the_next_large_one_is_planned(
+    planner: Planner,
+) -> None:
+    for child in _children(planner.process.proc.pid):
+        os.kill(child, signal.SIGKILL)
+    time.sleep(0.2)
+    part = [tuple(v) for v in ellipse(301)]
+    answers = []
+    for _ in range(2):  # the first may meet the dead pool; the second gets a fresh one
+        try:
+            answers.append(planner.client.plan(part, "squeeze", timeout=60.0))
+        except contracts.RemoteError as err:
+            assert err.code == "internal_error"
+    assert answers and same_plan(answers[-1]) == same_plan(plan(part, "squeeze"))
+    assert len(planner.client.plan(PAPER_PARTS["4-gon"], "squeeze", timeout=CALL_TIMEOUT)) >= 1
 
 
 def test_plan_via_service_makes_its_own_node_and_returns_the_core_plan(
