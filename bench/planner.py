@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import argparse
 import gc
+import json
 import os
 import statistics
 import sys
@@ -43,6 +44,8 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from baseline_planner import baseline_bytes, baseline_s_intervals
+from before_issue14 import frontier_before
+from loop_planner import loop_plan
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 from planning_fixtures.tolerance_sampling import check_plan_on_members
@@ -51,11 +54,13 @@ from orient_msgs_json import ACTIONS
 from orient_planner_pkg.core import NoGuaranteedPlanError
 from orient_planner_pkg.core import api as core_api
 from orient_planner_pkg.core import plan as core_plan
+from orient_planner_pkg.core.banded import BandedStepFunction
+from orient_planner_pkg.core.frontier import frontier
 from orient_planner_pkg.core.part import Part, make_part
 from orient_planner_pkg.core.planner import SInterval, find_s_intervals, recover_plan
 from orient_planner_pkg.core.symmetry import smallest_period
 from orient_planner_pkg.core.transfer import Action, TransferFunction, transfer_function_of
-from orient_planner_pkg.core.verify import verify_plan
+from orient_planner_pkg.core.verify import verify_plan, verify_plan_points
 from orient_planner_pkg.parts.population import population
 
 T = TypeVar("T")
@@ -387,6 +392,126 @@ def sampling_section(members: int, seed: int) -> None:
     )
 
 
+def _interleaved(fns: dict[str, Callable[[], object]], reps: int) -> dict[str, list[float]]:
+    """Each of ``fns`` in turn, ``reps`` rounds, on the selected clock (ms)."""
+    out: dict[str, list[float]] = {k: [] for k in fns}
+    for _ in range(reps):
+        for key, fn in fns.items():
+            gc.collect()
+            out[key].append(timed(fn)[1])
+    return out
+
+
+def _same_frontier(bands: BandedStepFunction, order: int) -> bool:
+    a, b = frontier_before(bands, order), frontier(bands, order)
+    return all(
+        np.array_equal(getattr(a, k), getattr(b, k))
+        for k in ("image_width", "width", "left", "steps")
+    )
+
+
+def speed_section(reps: int, small_count: int, seed: int) -> dict[str, float]:
+    """Issue 14: ``plan()`` against the plain loop (bench/loop_planner.py) on the 1,001-gon, the
+    changed stages before and after, and ``plan()``'s percentiles on parts of 3–50 vertices.
+    Returns the figures for the summary table."""
+    figures: dict[str, float] = {}
+    print("\n#### `plan()` against the plain planning loop (near-regular 1,001-gon)\n")
+    print(
+        "Interleaved in one process; the loop is validation, hull, transfer function, period, "
+        "the paper's greedy chain and recovery, without verification (bench/loop_planner.py).\n"
+    )
+    print("| action | steps | loop ms | plan() ms | plan() / loop (median of pairs) |")
+    print("|---|---|---|---|---|")
+    for action in (Action.SQUEEZE, Action.PUSH_GRASP):
+        verts = near_regular_part(1001, np.random.default_rng(seed + 1000))
+        length = len(core_plan(verts, action))
+        t = _interleaved(
+            {"loop": partial(loop_plan, verts, action), "plan": partial(core_plan, verts, action)},
+            reps,
+        )
+        ratio = statistics.median(np.asarray(t["plan"]) / np.asarray(t["loop"]))
+        print(
+            f"| {action.value} | {length} | {statistics.median(t['loop']):.1f} | "
+            f"{statistics.median(t['plan']):.1f} | {ratio:.2f}× |"
+        )
+        figures[f"ratio_{action.value}"] = ratio
+        figures[f"plan_ms_{action.value}"] = statistics.median(t["plan"])
+        figures[f"loop_ms_{action.value}"] = statistics.median(t["loop"])
+    print("\nTarget: plan() within 1.0× of the loop.")
+
+    print("\n#### Changed stages, before and after (near-regular 1,001-gon, interleaved)\n")
+    print("| stage | action | before ms | after ms | speed-up (median of pairs) | same result |")
+    print("|---|---|---|---|---|---|")
+    for action in (Action.SQUEEZE, Action.PUSH_GRASP):
+        verts = near_regular_part(1001, np.random.default_rng(seed + 1000))
+        result = core_plan(verts, action, verify=False)
+        f = transfer_function_of(make_part(verts), action)
+        _period, order = smallest_period(f)
+        bands = BandedStepFunction.from_step_function(f)
+        args = (f, result.jaw_angles, result.margins, result.final_orientations)
+        stages = {
+            "verification (points → intervals)": (
+                partial(verify_plan_points, *args),
+                partial(verify_plan, *args),
+                lambda: True,
+            ),
+            "frontier": (
+                partial(frontier_before, bands, order),
+                partial(frontier, bands, order),
+                partial(_same_frontier, bands, order),
+            ),
+        }
+        for stage, (before, after, same) in stages.items():
+            t = _interleaved({"before": before, "after": after}, reps)
+            ratio = statistics.median(np.asarray(t["before"]) / np.asarray(t["after"]))
+            verdict = "yes" if same() else "NO"
+            print(
+                f"| {stage} | {action.value} | {statistics.median(t['before']):.1f} | "
+                f"{statistics.median(t['after']):.1f} | {ratio:.1f}× | {verdict} |"
+            )
+
+    rng = np.random.default_rng(seed)
+    robustness = core_api.plan_robustness
+    spent: list[float] = []
+
+    def timed_robustness(*a, **k):  # type: ignore[no-untyped-def]
+        t0 = clock()
+        out = robustness(*a, **k)
+        spent.append((clock() - t0) * 1e3)
+        return out
+
+    cases = []
+    for k in range(small_count):
+        n = int(rng.integers(3, 51))
+        family = ("circle", "star", "near-regular")[k % 3]
+        cases.append((FAMILIES[family](n, rng), "squeeze" if k % 2 else "push_grasp"))
+    for verts, action in cases:
+        core_plan(verts, action)  # warm
+    times, rob = [], []
+    core_api.plan_robustness = timed_robustness
+    try:
+        for verts, action in cases:
+            gc.collect()
+            times.append(timed(partial(core_plan, verts, action))[1])
+            rob.append(spent[-1])
+    finally:
+        core_api.plan_robustness = robustness
+    arr, r = np.asarray(times), np.asarray(rob)
+    p50, p95, p99 = (float(np.percentile(arr, q)) for q in (50, 95, 99))
+    print(f"\n#### `plan()` on parts of 3–50 vertices ({small_count} random parts, both actions)\n")
+    print("| figure | p50 ms | p95 ms | p99 ms | max ms |")
+    print("|---|---|---|---|---|")
+    print(f"| whole plan() | {p50:.2f} | {p95:.2f} | {p99:.2f} | {arr.max():.2f} |")
+    for label, v in (("of which the robustness report", r), ("the rest", arr - r)):
+        print(
+            f"| {label} | {np.percentile(v, 50):.2f} | {np.percentile(v, 95):.2f} | "
+            f"{np.percentile(v, 99):.2f} | {v.max():.2f} |"
+        )
+    print("\nTargets: p95 ≤ 1 ms and p99 ≤ 2 ms for the whole plan().")
+    figures.update(small_p50=p50, small_p95=p95, small_p99=p99)
+    return figures
+
+
 def fmt(value: float | None) -> str:
     if value is None:
         return "—"
@@ -403,9 +528,10 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=12)
     parser.add_argument(
         "--sections",
-        default="core,margins,search,robust,sampling",
-        help="comma-separated: core (the stage table), margins, search, robust, sampling",
+        default="core,margins,search,robust,sampling,speed",
+        help="comma-separated: core (the stage table), margins, search, robust, sampling, speed",
     )
+    parser.add_argument("--json", help="write the speed section's figures to this file")
     parser.add_argument(
         "--clock",
         choices=sorted(CLOCKS),
@@ -425,6 +551,13 @@ def main() -> None:
         robust_section(10 if args.quick else 40, args.seed)
     if "sampling" in sections:
         sampling_section(1000 if args.quick else 10_000, 7)
+    if "speed" in sections:
+        figures = speed_section(3 if args.quick else 9, 60 if args.quick else 300, args.seed)
+        if args.json:
+            figures["load_before"] = load_before
+            figures["load_after"] = os.getloadavg()[0]
+            figures["clock"] = 0.0 if args.clock == "cpu" else 1.0
+            Path(args.json).write_text(json.dumps(figures, indent=1) + "\n")
     if "core" not in sections:
         print(f"\n1-min load average {load_before:.1f} before, {os.getloadavg()[0]:.1f} after.")
         return
