@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: venv test lint demo bench clean
+.PHONY: venv test lint demo bench bench-planner-all clean
 
 venv: $(STAMP)
 
@@ -27,11 +27,23 @@ test: lint
 demo: $(STAMP)
 	$(BIN)/python -m orient_planner_pkg.tools.demo
 
+# One run writes every benchmark's figures to bench/results/ and the README's table of figures,
+# targets and the machine to bench/results/summary.md. QUICK=1: short runs of every benchmark.
+BENCH_RESULTS := bench/results
+QUICK_FLAG := $(if $(QUICK),--quick,)
+CELL_TRIALS := $(if $(QUICK),--trials 10,)
+
 bench: $(STAMP)
+	@mkdir -p $(BENCH_RESULTS)
+	$(BIN)/python bench/planner.py $(QUICK_FLAG) --sections speed --json $(BENCH_RESULTS)/planner_speed.json > $(BENCH_RESULTS)/planner_speed.md && cat $(BENCH_RESULTS)/planner_speed.md
+	$(BIN)/python bench/service.py $(QUICK_FLAG) --json $(BENCH_RESULTS)/service.json > $(BENCH_RESULTS)/service.md && cat $(BENCH_RESULTS)/service.md
+	$(BIN)/python bench/recorder.py $(QUICK_FLAG) --json $(BENCH_RESULTS)/recorder.json > $(BENCH_RESULTS)/recorder.md && cat $(BENCH_RESULTS)/recorder.md
+	$(BIN)/python bench/cell.py $(CELL_TRIALS)
+	$(BIN)/python bench/summary.py $(BENCH_RESULTS) > $(BENCH_RESULTS)/summary.md && cat $(BENCH_RESULTS)/summary.md
+
+# The planner's other sections (margins, widest-margin search, tolerance classes, sampled members).
+bench-planner-all: $(STAMP)
 	$(BIN)/python bench/planner.py
-	$(BIN)/python bench/service.py
-	$(BIN)/python bench/cell.py
-	$(BIN)/python bench/recorder.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info

@@ -62,14 +62,23 @@ def wait_output(path: Path, pattern: str, proc: subprocess.Popen[bytes], timeout
 
 
 def run_case(
-    name: str, pub_args: list[str], domain: int, workdir: Path, executor: str = "single"
+    name: str,
+    pub_args: list[str],
+    domain: int,
+    workdir: Path,
+    executor: str = "single",
+    publishers: int = 1,
+    depth: int = 1000,
 ) -> dict[str, Any]:
+    """One case: the recorder and ``publishers`` publisher processes (each given ``pub_args``)
+    on one topic; the recorder's CPU is counted from the last publisher's READY to the last
+    one's DONE plus one second of draining."""
     from orient_planner_pkg.recording.bag_reader import read_bag
 
     bag = workdir / f"{name}.mcap"
     rec_log = workdir / f"{name}.recorder.log"
-    pub_log = workdir / f"{name}.publisher.log"
-    with rec_log.open("wb") as rlog, pub_log.open("wb") as plog:
+    pub_logs = [workdir / f"{name}.publisher{k}.log" for k in range(publishers)]
+    with rec_log.open("wb") as rlog:
         recorder = subprocess.Popen(
             [
                 sys.executable,
@@ -84,6 +93,8 @@ def run_case(
                 "status_period_s:=0.0",
                 "-p",
                 f"executor:={executor}",
+                "-p",
+                f"depth:={depth}",
             ],
             env=env(domain),
             stdout=rlog,
@@ -91,35 +102,50 @@ def run_case(
             cwd=ROOT,
         )
         wait_output(rec_log, r"recording every topic", recorder, 60.0)
-        publisher = subprocess.Popen(
-            [sys.executable, str(PUBLISHER), *pub_args],
-            env=env(domain),
-            stdout=plog,
-            stderr=subprocess.STDOUT,
-            cwd=ROOT,
-        )
-        wait_output(pub_log, r"READY", publisher, 60.0)
+        procs = []
+        for log_path in pub_logs:
+            with log_path.open("wb") as plog:
+                procs.append(
+                    subprocess.Popen(
+                        [sys.executable, str(PUBLISHER), *pub_args],
+                        env=env(domain),
+                        stdout=plog,
+                        stderr=subprocess.STDOUT,
+                        cwd=ROOT,
+                    )
+                )
+        for log_path, proc in zip(pub_logs, procs, strict=True):
+            wait_output(log_path, r"READY", proc, 60.0)
         cpu0, wall0 = cpu_seconds(recorder.pid), time.monotonic()
-        done = wait_output(pub_log, r"DONE (\{.*\})", publisher, 600.0)
+        dones = [
+            json.loads(wait_output(log_path, r"DONE (\{.*\})", proc, 600.0).split(" ", 1)[1])
+            for log_path, proc in zip(pub_logs, procs, strict=True)
+        ]
         time.sleep(1.0)  # let the recorder drain what is in flight
         cpu1, wall1 = cpu_seconds(recorder.pid), time.monotonic()
         recorder.send_signal(signal.SIGTERM)
         recorder.wait(60)
-        publisher.send_signal(signal.SIGTERM)
-        publisher.wait(30)
-    sent = json.loads(done.split(" ", 1)[1])
+        for proc in procs:
+            proc.send_signal(signal.SIGTERM)
+            proc.wait(30)
+    sent = {k: sum(d[k] for d in dones) for k in dones[0] if k != "seconds"}
+    sent["seconds"] = max(d.get("seconds", 0.0) for d in dones)
     summary = next(
         json.loads(line)
         for line in reversed(rec_log.read_text().splitlines())
         if line.startswith('{"recorder"')
     )
-    topic = next(iter(sent))
+    topic = next(k for k in sent if k != "seconds")
     content = read_bag(bag)
     msgs = [m for m in content.messages if m.topic == topic]
     span = (msgs[-1].log_time_ns - msgs[0].log_time_ns) / 1e9 if len(msgs) > 1 else 0.0
     payload = sum(len(m.data) for m in msgs)
+    cpu_pct = 100.0 * (cpu1 - cpu0) / (wall1 - wall0)
+    rate = len(msgs) / span if span else 0.0
     return {
         "case": name,
+        "publishers": publishers,
+        "depth": depth,
         "topic": topic,
         "sent": sent[topic],
         "publisher_msg_per_s": sent[topic] / sent["seconds"] if sent.get("seconds") else 0.0,
@@ -127,10 +153,11 @@ def run_case(
         "dropped": summary["dropped"],
         "lost_dds": summary["lost"],
         "missing": sent[topic] - len(msgs),
-        "msg_per_s": len(msgs) / span if span else 0.0,
+        "msg_per_s": rate,
         "mb_per_s": payload / span / 1e6 if span else 0.0,
         "mean_msg_bytes": payload / len(msgs) if msgs else 0,
-        "recorder_cpu_pct_of_one_core": 100.0 * (cpu1 - cpu0) / (wall1 - wall0),
+        "recorder_cpu_pct_of_one_core": cpu_pct,
+        "recorder_cpu_pct_per_1000_msg_s": cpu_pct / (rate / 1000.0) if rate else 0.0,
         "bag_mb": bag.stat().st_size / 1e6,
         "recorder_exit": recorder.returncode,
     }
@@ -141,35 +168,36 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--duration-s", type=float, default=10.0)
     ap.add_argument("--quick", action="store_true", help="3 s per case, fewer cases")
     ap.add_argument("--only", metavar="TEXT", help="only the cases whose name contains TEXT")
+    ap.add_argument("--json", help="write the results here (default bench/recorder_results.json)")
     args = ap.parse_args(argv)
     duration = 3.0 if args.quick else args.duration_s
     js_rates = [5000.0] if args.quick else [1000.0, 5000.0, 10000.0, 20000.0]
-    cases: list[tuple[str, list[str], str]] = [
-        (
-            f"joint_states_{int(r)}hz",
-            ["--only-joint-states", "--rate-hz", str(r), "--duration-s", str(duration)],
-            "single",
-        )
-        for r in js_rates
+
+    def js(rate: float) -> list[str]:
+        return ["--only-joint-states", "--rate-hz", str(rate), "--duration-s", str(duration)]
+
+    # (name, publisher args, executor, publishers, subscription depth)
+    cases: list[tuple[str, list[str], str, int, int]] = [
+        (f"joint_states_{int(r)}hz", js(r), "single", 1, 1000) for r in js_rates
     ]
-    cases.append(
-        (
-            "joint_states_5000hz_events_executor",
-            ["--only-joint-states", "--rate-hz", "5000", "--duration-s", str(duration)],
-            "events",
-        )
-    )
-    for hz in (100, 400):
-        marker_args = ["--only-markers", "--markers", "50", "--rate-hz", str(hz)]
-        marker_args += ["--duration-s", str(duration)]
-        cases.append((f"markers_50x50_{hz}hz", marker_args, "single"))
+    cases.append(("joint_states_5000hz_events_executor", js(5000.0), "events", 1, 1000))
+    # 20,000 msg/s: one Python publisher, then four of 5,000 each (one Python publisher may not
+    # send that fast: its own achieved rate is in the table), with either executor.
+    cases.append(("joint_states_20000hz_1pub_events", js(20000.0), "events", 1, 10000))
+    for executor in ("single", "events"):
+        cases.append((f"joint_states_20000hz_4pub_{executor}", js(5000.0), executor, 4, 10000))
+    if not args.quick:
+        for hz in (100, 400):
+            marker_args = ["--only-markers", "--markers", "50", "--rate-hz", str(hz)]
+            marker_args += ["--duration-s", str(duration)]
+            cases.append((f"markers_50x50_{hz}hz", marker_args, "single", 1, 1000))
     if args.only:
         cases = [c for c in cases if args.only in c[0]]
     results = []
     with tempfile.TemporaryDirectory(prefix="bench-recorder-") as tmp:
-        for i, (name, pub_args, executor) in enumerate(cases):
+        for i, (name, pub_args, executor, publishers, depth) in enumerate(cases):
             domain = 1 + (os.getpid() * 3 + i) % 101
-            res = run_case(name, pub_args, domain, Path(tmp), executor)
+            res = run_case(name, pub_args, domain, Path(tmp), executor, publishers, depth)
             res["executor"] = executor
             results.append(res)
             print(json.dumps(res), flush=True)
@@ -177,18 +205,23 @@ def main(argv: list[str] | None = None) -> int:
     print(f"Machine: {os.cpu_count()} cores. Each case {duration:.0f} s, localhost DDS (FastDDS).")
     print()
     print(
-        "| case | executor | sent | recorded | dropped+lost | msg/s | MB/s | msg size (B) "
-        "| recorder CPU (% of one core) |"
+        "| case | executor | publishers | publishers' msg/s | sent | recorded | missing "
+        "| dropped+lost | recorded msg/s | MB/s | msg size (B) | recorder CPU (% of one core) "
+        "| CPU % per 1,000 msg/s |"
     )
-    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    print(
+        "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"
+    )
     for r in results:
         print(
-            f"| {r['case']} | {r['executor']} | {r['sent']} | {r['recorded']} | "
+            f"| {r['case']} | {r['executor']} | {r['publishers']} | "
+            f"{r['publisher_msg_per_s']:.0f} | {r['sent']} | {r['recorded']} | {r['missing']} | "
             f"{r['dropped'] + r['lost_dds']} | "
             f"{r['msg_per_s']:.0f} | {r['mb_per_s']:.2f} | {r['mean_msg_bytes']:.0f} | "
-            f"{r['recorder_cpu_pct_of_one_core']:.0f} |"
+            f"{r['recorder_cpu_pct_of_one_core']:.0f} | "
+            f"{r['recorder_cpu_pct_per_1000_msg_s']:.1f} |"
         )
-    out = ROOT / "bench" / "recorder_results.json"
+    out = Path(args.json) if args.json else ROOT / "bench" / "recorder_results.json"
     out.write_text(json.dumps(results, indent=2) + "\n")
     return 0
 

@@ -26,6 +26,8 @@ The machine (2 cores) is shared with the server, the clients and other work, so 
 from __future__ import annotations
 
 import argparse
+import dataclasses
+import json
 import math
 import multiprocessing as mp
 import os
@@ -244,6 +246,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--quick", action="store_true", help="fewer calls")
     parser.add_argument("--server-log", help="directory for the planner nodes' logs")
     parser.add_argument("--only", help="run only the scenarios whose name contains this")
+    parser.add_argument("--json", help="write the rows here, for the summary table")
     args = parser.parse_args(argv)
     n_seq = 200 if args.quick else 1000
     n_conc = 50 if args.quick else 250
@@ -318,6 +321,10 @@ def main(argv: list[str] | None = None) -> int:
             f"| {r.scenario} | {r.part} | {r.clients} | {r.calls} | {r.p50:.2f} | {r.p99:.2f} "
             f"| {r.mean:.2f} | {r.throughput:.0f} | {r.errors} | {r.server_p50:.2f} |"
         )
+    if args.json:
+        doc = {"load_end": os.getloadavg()[0], "rows": [dataclasses.asdict(r) for r in rows]}
+        with open(args.json, "w") as out:
+            json.dump(doc, out, indent=1)
     return 0
 
 
