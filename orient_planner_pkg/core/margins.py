@@ -112,6 +112,7 @@ class _Problem:
         self.front: Frontier = frontier(f, order)
         self.x = self.front.image_width
         self.w = self.front.width
+        self._x_ext = np.concatenate([self.x, [0.0, 0.0, 0.0]])
         self._x_list: list[float] = self.x.tolist()
         self._w_list: list[float] = self.w.tolist()
 
@@ -132,24 +133,29 @@ class _Problem:
         n = len(self.w)
         start, done, dead = n, n + 1, n + 2
         w_ext, cap, reach_ok = self._states()
-        x = self.x
+        x, x_ext, target = self.x, self._x_ext, self.target_image
         twomu = 2.0 * mus
         state = np.full(count, start, dtype=np.intp)
         length = np.zeros(count, dtype=np.intp)
         bottleneck = np.full(count, np.inf)
-        x_ext = np.concatenate([x, [0.0, 0.0, 0.0]])
+        # Per level a fixed handful of operations on the batch: a state that is done stays done
+        # (its width is +inf) and a dead one stays dead (-inf, no admissible next interval).
         for level in range(2, max_length + 1):
             cur = w_ext[state]
             loose = cur - twomu
-            q = np.minimum(np.searchsorted(x, loose, side="right") - 1, cap[state])
-            reach = (loose >= self.target_image) & reach_ok[state]
-            grow = w_ext[q] > cur
-            margin = np.where(reach, cur - self.target_image, cur - x_ext[q])
-            live = reach | grow
-            bottleneck = np.where(
-                live & (state != done), np.minimum(bottleneck, margin / 2), bottleneck
-            )
-            newly = reach & (state != done)
+            q = x.searchsorted(loose, side="right")
+            q -= 1
+            np.minimum(q, cap[state], out=q)
+            running = state != done
+            reach = loose >= target
+            reach &= reach_ok[state]
+            nxt = w_ext[q]
+            grow = nxt > cur
+            # the margin of this link: to the period-wide target, else to the next interval
+            margin = cur - np.where(reach, target, x_ext[q])
+            margin *= 0.5
+            np.minimum(bottleneck, margin, out=bottleneck, where=(reach | grow) & running)
+            newly = reach & running
             length[newly] = level
             state = np.where(reach, done, np.where(grow, q, dead))
             if level % 8 == 0 and not np.any((state != done) & (state != dead)):
