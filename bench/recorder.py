@@ -20,6 +20,7 @@ import argparse
 import json
 import os
 import re
+import shutil
 import signal
 import subprocess
 import sys
@@ -32,6 +33,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 PUBLISHER = ROOT / "tests" / "orient_planner_pkg" / "recording" / "graph_publisher.py"
 CLK_TCK = os.sysconf("SC_CLK_TCK")
+EXIT_TIMEOUT_S = 120.0  # longest wait for the recorder to finish its bag after SIGTERM
 
 
 def env(domain: int) -> dict[str, str]:
@@ -124,10 +126,22 @@ def run_case(
         time.sleep(1.0)  # let the recorder drain what is in flight
         cpu1, wall1 = cpu_seconds(recorder.pid), time.monotonic()
         recorder.send_signal(signal.SIGTERM)
-        recorder.wait(60)
+        try:
+            recorder.wait(EXIT_TIMEOUT_S)
+        except subprocess.TimeoutExpired:
+            recorder.kill()
+            recorder.wait(30)
         for proc in procs:
             proc.send_signal(signal.SIGTERM)
             proc.wait(30)
+    if recorder.returncode != 0:
+        # a finding, not a crash of the benchmark: the case is reported as failed
+        return {
+            "case": name,
+            "publishers": publishers,
+            "error": f"the recorder exited with {recorder.returncode} (killed if it had not "
+            f"exited {EXIT_TIMEOUT_S:.0f} s after SIGTERM); log {rec_log.name}",
+        }
     sent = {k: sum(d[k] for d in dones) for k in dones[0] if k != "seconds"}
     sent["seconds"] = max(d.get("seconds", 0.0) for d in dones)
     summary = next(
@@ -200,6 +214,8 @@ def main(argv: list[str] | None = None) -> int:
             res = run_case(name, pub_args, domain, Path(tmp), executor, publishers, depth)
             res["executor"] = executor
             results.append(res)
+            if "error" in res:
+                shutil.copy(Path(tmp) / f"{name}.recorder.log", Path(tempfile.gettempdir()))
             print(json.dumps(res), flush=True)
     print()
     print(f"Machine: {os.cpu_count()} cores. Each case {duration:.0f} s, localhost DDS (FastDDS).")
@@ -213,6 +229,9 @@ def main(argv: list[str] | None = None) -> int:
         "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"
     )
     for r in results:
+        if "error" in r:
+            print(f"| {r['case']} | {r['executor']} | {r['publishers']} | FAILED: {r['error']} |")
+            continue
         print(
             f"| {r['case']} | {r['executor']} | {r['publishers']} | "
             f"{r['publisher_msg_per_s']:.0f} | {r['sent']} | {r['recorded']} | {r['missing']} | "

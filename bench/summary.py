@@ -110,7 +110,8 @@ def service_rows(doc: dict[str, Any] | None) -> list[str]:
 
 
 def recorder_rows(doc: list[dict[str, Any]] | None) -> list[str]:
-    cases = [r for r in (doc or []) if "20000hz" in r["case"]]
+    failed = [r for r in (doc or []) if "error" in r]
+    cases = [r for r in (doc or []) if "20000hz" in r["case"] and "error" not in r]
     clean = [r for r in cases if r["missing"] == 0 and r["dropped"] + r["lost_dds"] == 0]
     best = max(clean, key=lambda r: r["msg_per_s"], default=None)
     rows = []
@@ -143,6 +144,8 @@ def recorder_rows(doc: list[dict[str, Any]] | None) -> list[str]:
         )
     else:
         rows.append(_row("JointState recorded with none lost", "≥ 20,000 msg/s", None, "", None))
+    for r in failed:
+        rows.append(f"| recorder case {r['case']} | exits cleanly | failed: {r['error']} | no |")
     single = [r for r in cases if r["publishers"] == 1]
     if single:
         rows.append(

@@ -13,6 +13,7 @@ import numpy as np
 import shapely
 from numpy.typing import ArrayLike, NDArray
 
+from .cyclic import following, preceding
 from .errors import (
     CenterOfMassOutsideError,
     CollinearError,
@@ -159,7 +160,7 @@ def _as_com(center_of_mass: ArrayLike) -> FloatArray:
 
 def _drop_duplicates(points: FloatArray, tol: float) -> FloatArray:
     """Drop consecutive (cyclic) duplicates, including a closing copy of the first vertex."""
-    step = np.hypot(*(points - np.roll(points, 1, axis=0)).T)
+    step = np.hypot(*(points - preceding(points)).T)
     keep = step > tol
     kept: FloatArray = points[keep] if keep.any() else points[:1]
     return kept
@@ -167,7 +168,7 @@ def _drop_duplicates(points: FloatArray, tol: float) -> FloatArray:
 
 def _twice_signed_area(points: FloatArray) -> float:
     x, y = points[:, 0], points[:, 1]
-    return float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+    return float(np.dot(x, following(y)) - np.dot(following(x), y))
 
 
 def _is_collinear(points: FloatArray, size: float) -> bool:
@@ -181,7 +182,7 @@ def _is_collinear(points: FloatArray, size: float) -> bool:
 def _polygon_centroid(points: FloatArray, twice_area: float) -> FloatArray:
     """Area centroid of a simple polygon (shoelace), either orientation."""
     x, y = points[:, 0], points[:, 1]
-    xn, yn = np.roll(x, -1), np.roll(y, -1)
+    xn, yn = following(x), following(y)
     cross = x * yn - xn * y
     cx = float(np.sum((x + xn) * cross)) / (3.0 * twice_area)
     cy = float(np.sum((y + yn) * cross)) / (3.0 * twice_area)
@@ -215,8 +216,8 @@ def _drop_flat_vertices(ring: FloatArray, size: float) -> FloatArray:
     """
     tol = LENGTH_REL_TOL * size
     while len(ring) > 3:
-        prev_edge = ring - np.roll(ring, 1, axis=0)
-        next_edge = np.roll(ring, -1, axis=0) - ring
+        prev_edge = ring - preceding(ring)
+        next_edge = following(ring) - ring
         turn = np.arctan2(
             prev_edge[:, 0] * next_edge[:, 1] - prev_edge[:, 1] * next_edge[:, 0],
             np.einsum("ij,ij->i", prev_edge, next_edge),
@@ -226,13 +227,13 @@ def _drop_flat_vertices(ring: FloatArray, size: float) -> FloatArray:
         if not flat.any():
             break
         # Drop one vertex per run of flat vertices at a time, so a run is not removed wholesale.
-        flat &= ~np.roll(flat, 1)
+        flat &= ~preceding(flat)
         ring = ring[~flat]
     return ring
 
 
 def _strictly_inside_convex(hull: FloatArray, point: FloatArray, tol: float) -> bool:
-    edges = np.roll(hull, -1, axis=0) - hull
+    edges = following(hull) - hull
     lengths = np.hypot(*edges.T)
     rel = point - hull
     # Signed distance of the point to the left of each CCW edge.

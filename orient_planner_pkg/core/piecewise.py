@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .cyclic import following, preceding
 from .errors import PlanningError
 
 FloatArray = NDArray[np.float64]
@@ -66,7 +67,7 @@ class PiecewiseSinusoid:
         # The piece before break 0 is the last one, which ends at breaks[0] + period.
         end_angles = np.append(self.breaks[1:], self.breaks[0] + self.period)
         end_tangent = np.stack([-np.sin(end_angles), np.cos(end_angles)], axis=1)
-        d_left = np.roll(np.einsum("ij,ij->i", self.chords, end_tangent), 1)
+        d_left = preceding(np.einsum("ij,ij->i", self.chords, end_tangent))
         # Entry 2k is the derivative just before break k, 2k + 1 just after it.
         slopes = np.empty(2 * m)
         slopes[0::2] = d_left
@@ -76,7 +77,7 @@ class PiecewiseSinusoid:
         if len(nonzero) == 0:
             raise PlanningError("the support function is flat: no extrema to plan with")
         first = nonzero
-        second = np.roll(nonzero, -1)
+        second = following(nonzero)
         change = signs[first] != signs[second]
         first, second = first[change], second[change]
         adjacent = (second - first) % (2 * m) == 1

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from .cyclic import following, preceding
 from .part import Part
 from .piecewise import TWO_PI, PiecewiseSinusoid
 from .step_function import StepFunction
@@ -80,7 +81,7 @@ def _potential_laws(
     disc = _law(np.hypot(*pot.chords[piece].T), max_kind)
     # Minima sit at edge normals: the shortest edge flush there is the length. Each break of the
     # potential is one or more edge normals (merged within ANGLE_TOL): the shortest of them.
-    edges = np.roll(hull, -1, axis=0) - hull
+    edges = following(hull) - hull
     lengths = np.hypot(edges[:, 0], edges[:, 1])
     normals = np.mod(edge_normal_angles(hull) + normal_offset, period)
     order = np.argsort(normals)
@@ -109,7 +110,7 @@ def _potential_laws(
     after = np.abs(np.einsum("ij,ij->i", pot.chords, tangent))
     ends = np.append(breaks[1:], breaks[0] + period)
     end_tangent = np.stack([-np.sin(ends), np.cos(ends)], axis=1)
-    before = np.roll(np.abs(np.einsum("ij,ij->i", pot.chords, end_tangent)), 1)
+    before = preceding(np.abs(np.einsum("ij,ij->i", pot.chords, end_tangent)))
     slope_kind = WIDTH if max_kind == WIDTH else RADIUS
     slopes = _law(np.minimum(after, before), slope_kind)
     # A discontinuity band must stay clear of the edge normals on both sides (else a member's

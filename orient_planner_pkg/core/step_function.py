@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .cyclic import preceding
 from .errors import PlanningError
 from .piecewise import TWO_PI
 from .tolerances import SAME_ANGLE_TOL
@@ -89,7 +90,7 @@ def from_extrema(maxima: FloatArray, minima: FloatArray) -> StepFunction:
     angles = np.concatenate([maxima, minima])
     order = np.argsort(angles, kind="stable")
     angles, kinds = angles[order], kinds[order]
-    if len(maxima) != len(minima) or len(maxima) == 0 or np.any(kinds == np.roll(kinds, 1)):
+    if len(maxima) != len(minima) or len(maxima) == 0 or np.any(kinds == preceding(kinds)):
         raise PlanningError("the potential's maxima and minima do not alternate")
     if kinds[0] == 0:  # start the sequence at a maximum
         angles = np.append(angles[1:], angles[0] + TWO_PI)

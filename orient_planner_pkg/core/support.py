@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .cyclic import following
 from .piecewise import TWO_PI, PiecewiseSinusoid, merge_angles
 from .tolerances import ANGLE_TOL
 
@@ -30,7 +31,7 @@ def psi_of_beta(beta: ArrayLike) -> FloatArray:
 
 def edge_normal_angles(hull: FloatArray) -> FloatArray:
     """Angle in ``[0, 2π)`` of the outward normal of each edge ``hull[k] → hull[k+1]``."""
-    edge = np.roll(hull, -1, axis=0) - hull
+    edge = following(hull) - hull
     return np.asarray(np.mod(np.arctan2(-edge[:, 0], edge[:, 1]), TWO_PI), dtype=float)
 
 
@@ -90,7 +91,7 @@ def narrowest_width(hull: FloatArray) -> float:
     Args:
         hull: (h, 2) counter-clockwise convex hull, h ≥ 3, no repeated vertices.
     """
-    edges = np.roll(hull, -1, axis=0) - hull
+    edges = following(hull) - hull
     lengths = np.hypot(edges[:, 0], edges[:, 1])
     rel = hull[None, :, :] - hull[:, None, :]
     dist = edges[:, None, 0] * rel[..., 1] - edges[:, None, 1] * rel[..., 0]

@@ -64,6 +64,7 @@ from numpy.typing import NDArray
 from orient_msgs_json.plan import Tolerance
 
 from .banded import BandedStepFunction
+from .cyclic import following, preceding
 from .errors import PlanningError
 from .part import Part
 from .piecewise import TWO_PI
@@ -113,7 +114,7 @@ def _geometry(part: Part) -> _Geometry:
     raw = edge_normal_angles(hull)
     turns = np.mod(np.diff(raw), TWO_PI)
     normals = raw[0] + np.concatenate([[0.0], np.cumsum(turns)])
-    edges = np.roll(hull, -1, axis=0) - hull
+    edges = following(hull) - hull
     lengths = np.hypot(edges[:, 0], edges[:, 1])
     outline = np.asarray(part.outline, dtype=float)
     # Outline vertices that are not hull vertices (collinear points dropped from the hull,
@@ -244,14 +245,14 @@ def _widen_for_interior_point(
     the bound (the run's first and last still bracket it)."""
     p, nu, lengths = geo.hull, geo.normals, geo.lengths
     h = len(p)
-    edges = np.roll(p, -1, axis=0) - p
+    edges = following(p) - p
     rel = q - p
     along = (edges[:, 0] * rel[:, 0] + edges[:, 1] * rel[:, 1]) / lengths
     inside = (edges[:, 0] * rel[:, 1] - edges[:, 1] * rel[:, 0]) / lengths  # ≥ 0 inside
     dist = np.where(
         (along >= 0) & (along <= lengths),
         np.abs(inside),
-        np.minimum(np.hypot(*rel.T), np.hypot(*(q - np.roll(p, -1, axis=0)).T)),
+        np.minimum(np.hypot(*rel.T), np.hypot(*(q - following(p)).T)),
     )
     k = int(np.argmin(dist))
     s, length, d = float(along[k]), float(lengths[k]), max(0.0, float(inside[k]))
@@ -383,7 +384,7 @@ def _zones(
     # uncertain when one of them can rise and one of them can fall (a minimum at an edge normal
     # is such a point even with no tolerance).
     t_break = np.stack([-np.sin(g0), np.cos(g0)], axis=1)
-    prev = np.roll(np.arange(len(g0)), 1)
+    prev = preceding(np.arange(len(g0)))
     rise = np.maximum(
         np.einsum("ij,ij->i", chord_up, t_break), np.einsum("ij,ij->i", chord_up[prev], t_break)
     )
@@ -417,7 +418,7 @@ def _zones(
     chord = (top_lo - p[first_opp])[k]
     fall = chord[:, 1] * np.cos(x) - chord[:, 0] * np.sin(x) <= slack
     sign_after = np.where(fall, -1, 1)
-    sign_before = np.roll(sign_after, 1)
+    sign_before = preceding(sign_after)
     # A zone is clean when no piece it meets has two candidate supports on a side.
     count = np.concatenate([[0], np.cumsum(np.concatenate([multi, multi]))])
     g0_2, g1_2 = np.concatenate([g0, g0 + TWO_PI]), np.concatenate([g1, g1 + TWO_PI])
