@@ -70,8 +70,9 @@ class PlannerNode(Node):
             warm = replace(self.settings, default_action=action)
             PlanResponse.from_json(answer(PlanRequest.from_json(WARM_UP), warm).to_json())
             if self._workers.processes:
-                # start the workers now (a spawned interpreter takes a second to import)
-                self._workers.submit(PlanRequest.from_json(WARM_UP), warm).result(timeout=120)
+                # start the worker now, without waiting for it: a spawned interpreter takes a
+                # second or more to import, and the service should not wait for that
+                self._workers.submit(PlanRequest.from_json(WARM_UP), warm)
         serve_documents(
             self,
             graph.PLAN,
