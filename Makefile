@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: venv test lint demo bench bench-planner-all clean
+.PHONY: venv test lint demo bench bench-planner-all faults soak clean
 
 venv: $(STAMP)
 
@@ -39,11 +39,19 @@ bench: $(STAMP)
 	$(BIN)/python bench/service.py $(QUICK_FLAG) --json $(BENCH_RESULTS)/service.json > $(BENCH_RESULTS)/service.md && cat $(BENCH_RESULTS)/service.md
 	$(BIN)/python bench/recorder.py $(QUICK_FLAG) --json $(BENCH_RESULTS)/recorder.json > $(BENCH_RESULTS)/recorder.md && cat $(BENCH_RESULTS)/recorder.md
 	$(BIN)/python bench/cell.py $(CELL_TRIALS)
+	$(BIN)/python bench/validate.py $(QUICK_FLAG)
 	$(BIN)/python bench/summary.py $(BENCH_RESULTS) > $(BENCH_RESULTS)/summary.md && cat $(BENCH_RESULTS)/summary.md
 
 # The planner's other sections (margins, widest-margin search, tolerance classes, sampled members).
 bench-planner-all: $(STAMP)
 	$(BIN)/python bench/planner.py
+
+# long campaigns (not in make test): all 20 node x phase faults; the soak (see bench/soak.py)
+faults: $(STAMP)
+	nice $(BIN)/python bench/faults.py
+
+soak: $(STAMP)
+	nice $(BIN)/python bench/soak.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info

@@ -43,6 +43,7 @@ from orient_planner_pkg.ros_conversions import hull_outline_msg
 from orient_planner_pkg.runtime import (
     Outcome,
     declare_settings,
+    latch_settings,
     publisher,
     read_settings,
     run_node,
@@ -63,6 +64,7 @@ class PlannerNode(Node):
         self.large_part = int(fixed["large_part_vertices"])
         self._workers = PlanWorkers(int(fixed["planning_processes"]))
         self.add_post_set_parameters_callback(self._reread)
+        latch_settings(self)
         self._reporter = ThreadPoolExecutor(1, thread_name_prefix="orient_planner-report")
         self._last_plan = publisher(self, graph.LAST_PLAN)
         self._outline = publisher(self, graph.PART_OUTLINE)

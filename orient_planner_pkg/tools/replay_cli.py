@@ -11,6 +11,16 @@ Exit 0 when done.
 planner again and reports, request by request, whether today's response equals the recorded one
 (timing fields ignored, numbers to 1e-9 relative). Exit 0 all same, 1 some differ, 2 no planner or
 unreadable bag.
+
+``orient-replay BAG --resimulate [--trial K] [--set NAME=VALUE ...] [--json] [--plot FILE.png]``
+re-runs recorded trials on a fresh headless simulator (no ROS graph) with the recorded settings
+(``--set`` changes some), the recorded placement and the recorded commands, each waited for
+until the simulator acknowledges it, and names per trial the first action where re-simulation
+and recording part (``--yaw-threshold-deg``, ``--gap-threshold-mm``). A bag without
+``/part/pose`` (hardware) needs ``--initial-yaw DEG`` or ``--sweep N``; ``--part PART`` simulates
+another part than the recorded one (or one a hardware bag does not name). Exit 0 when every trial
+re-simulated without a divergence, 1 when some diverged, 2 for bad input (a bag without what is
+needed, no such trial, an unknown setting).
 """
 
 from __future__ import annotations
@@ -26,9 +36,10 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from orient_msgs_json import graph
-from orient_planner_pkg.recording.bag_reader import Bag, Decoders, read_bag
-from orient_planner_pkg.recording.errors import RecordingError
+from orient_msgs_json import OrientCellError, graph
+from orient_msgs_json.errors import quoted
+from orient_planner_pkg.recording.bag_reader import Bag, Decoders, read_bag, truncated_message
+from orient_planner_pkg.recording.errors import BagReadError
 from orient_planner_pkg.recording.plan_compare import compare_responses
 from orient_planner_pkg.recording.replay_plan import busiest_window, schedule
 from orient_planner_pkg.recording.service_calls import carrier_calls, is_readiness_probe
@@ -55,8 +66,91 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--requests", action="store_true", help="re-send recorded plan requests")
     ap.add_argument("--service", default=graph.PLAN.name, help="service for --requests")
     ap.add_argument("--timeout-s", type=float, default=30.0, help="per request (--requests)")
-    ap.add_argument("--json", action="store_true", help="--requests: print a JSON report")
+    ap.add_argument("--json", action="store_true", help="print one JSON report")
+    sim = ap.add_argument_group("re-simulation (--resimulate)")
+    sim.add_argument("--resimulate", action="store_true", help="re-simulate recorded trials")
+    sim.add_argument("--trial", type=int, metavar="K", help="only trial K (1-based)")
+    sim.add_argument(
+        "--set", action="append", default=[], metavar="NAME=VALUE", dest="overrides",
+        help="change a physical setting of the simulator (repeatable)",
+    )  # fmt: skip
+    sim.add_argument("--plot", type=Path, metavar="FILE.png", help="draw both traces")
+    sim.add_argument(
+        "--initial-yaw", type=float, metavar="DEG", help="place the part at this yaw (deg)"
+    )
+    sim.add_argument("--sweep", type=int, metavar="N", help="try N evenly spaced initial yaws")
+    sim.add_argument(
+        "--part", metavar="PART", help="simulate this part (file or shipped name) instead"
+    )
+    sim.add_argument("--yaw-threshold-deg", type=float, default=0.5, metavar="D")
+    sim.add_argument("--gap-threshold-mm", type=float, default=0.5, metavar="MM")
+    sim.add_argument(
+        "--default-settings", action="store_true",
+        help="a bag without /feeder_sim/settings: use the default settings",
+    )  # fmt: skip
     return ap
+
+
+def _import_pybullet_to_stderr() -> None:
+    """Import pybullet with the process's stdout sent to stderr: it prints its build time on
+    the C library's stdout, which would otherwise land in the middle of a ``--json`` report."""
+    import ctypes
+    import os
+
+    sys.stdout.flush()
+    saved = os.dup(1)
+    try:
+        os.dup2(2, 1)
+        import pybullet  # noqa: F401
+
+        ctypes.CDLL(None).fflush(None)
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+
+
+def resimulate_trials(bag: Bag, args: argparse.Namespace) -> int:
+    """``--resimulate``: run, print and draw; returns the exit code (errors propagate)."""
+    import math
+
+    _import_pybullet_to_stderr()
+
+    from orient_planner_pkg.parts import resolve_part
+    from orient_sim_pkg.errors import SettingsError
+    from orient_sim_pkg.replay.compare import format_comparison
+    from orient_sim_pkg.replay.plot import draw_comparisons
+    from orient_sim_pkg.replay.resimulate import parse_overrides
+    from orient_sim_pkg.replay.run import resimulate_bag
+
+    if args.sweep is not None and not 1 <= args.sweep <= 3600:
+        raise SettingsError(f"--sweep wants 1 to 3600 yaws, got {args.sweep}")
+    report = resimulate_bag(
+        bag,
+        trial=args.trial,
+        overrides=parse_overrides(args.overrides),
+        initial_yaw=None if args.initial_yaw is None else math.radians(args.initial_yaw),
+        sweep=args.sweep,
+        yaw_threshold_deg=args.yaw_threshold_deg,
+        gap_threshold_mm=args.gap_threshold_mm,
+        default_settings=args.default_settings,
+        part=None if args.part is None else resolve_part(args.part),
+    )
+    comparisons = [t.comparison for t in report.trials]
+    if args.plot is not None:
+        draw_comparisons(
+            comparisons, args.plot,
+            title=f"{bag.path.name}: recorded vs re-simulated (settings {report.settings_source})",
+            ground_truth=report.ground_truth,
+        )  # fmt: skip
+    if args.json:
+        print(json.dumps(report.to_dict()))
+    else:
+        print(f"{report.bag}: settings {report.settings_source}")
+        for c in comparisons:
+            print(format_comparison(c))
+        if args.plot is not None:
+            print(f"figure: {args.plot}")
+    return 1 if any(c.first_divergence is not None for c in comparisons) else 0
 
 
 class _Ros:
@@ -103,6 +197,41 @@ def _wait_for_subscribers(ros: _Ros, publishers: dict[str, Any], wait_s: float) 
         if elapsed >= min(0.3, wait_s) and matched and sum(counts.values()) > 0:
             return
         time.sleep(0.05)
+
+
+def check_replayable(bag: Bag, plan: Sequence[Any]) -> None:
+    """Refuse (BagReadError) a bag whose messages the live graph would misread: a replayed
+    topic whose schema in the bag is not the installed definition of its type, or a message
+    that does not decode with its schema. Raw CDR goes out as it is, so this is the only check
+    it gets."""
+    from orient_planner_pkg.recording.msg_definitions import LocalDefinitionSource
+
+    source, decoders, checked = LocalDefinitionSource(), Decoders(bag), set()
+    topics = bag.topics
+    for item in plan:
+        info = topics[item.message.topic]
+        if info.type_name not in checked:
+            checked.add(info.type_name)
+            installed = source.full_text(info.type_name)
+            if installed.encoding == "unknown":
+                raise BagReadError(
+                    f"{item.message.topic} has the type {quoted(info.type_name, 80)}, which is "
+                    "not installed here"
+                )
+            recorded = next(s for s in bag.schemas.values() if s.name == info.type_name)
+            ours = _definition(installed.text)
+            if _definition(recorded.data.decode("utf-8", "replace")) != ours:
+                raise BagReadError(
+                    f"the bag's schema of {quoted(info.type_name, 80)} (on {item.message.topic}) "
+                    "is not the installed definition: the live graph would misread its messages"
+                )
+        decoders.decode(item.message)
+
+
+def _definition(text: str) -> list[str]:
+    """A message definition without comments, blank lines and spacing."""
+    lines = (" ".join(line.split("#", 1)[0].split()) for line in text.splitlines())
+    return [line for line in lines if line]
 
 
 def replay(bag: Bag, args: argparse.Namespace) -> int:
@@ -224,11 +353,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         bag = read_bag(args.bag)
+        if bag.truncated:
+            raise BagReadError(truncated_message(bag))
+        if args.resimulate:
+            return resimulate_trials(bag, args)
         if args.requests:
             return check_requests(bag, args)
+        check_replayable(bag, schedule(bag, args.rate, args.topics, args.start, args.end))
         return replay(bag, args)
-    except RecordingError as err:
-        print(f"orient-replay: {err}", file=sys.stderr)
+    except OrientCellError as err:  # the bag, the recorded trial, a setting or a part file
+        print(f"orient-replay: {quoted(err, 400)}", file=sys.stderr)
         return 2
 
 
