@@ -18,6 +18,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from orient_msgs_json import ACTIONS, Action
+
 RESULTS = Path(__file__).resolve().parent / "results"
 
 
@@ -50,7 +52,7 @@ def _row(figure: str, target: str, value: float | None, unit: str, ok: bool | No
 def planner_rows(doc: dict[str, float] | None) -> list[str]:
     d = doc or {}
     rows = []
-    for action in ("squeeze", "push_grasp"):
+    for action in ACTIONS:
         r = d.get(f"ratio_{action}")
         plan_ms, loop_ms = d.get(f"plan_ms_{action}"), d.get(f"loop_ms_{action}")
         label = f"1,001-gon {action.replace('_', '-')} `plan()` / plain loop"
@@ -157,7 +159,8 @@ def recorder_rows(doc: list[dict[str, Any]] | None) -> list[str]:
 
 def cell_rows(doc: dict[str, Any] | None) -> list[str]:
     rows = []
-    for action, target, limit in (("squeeze", "≤ 0.25 s", 0.25), ("push_grasp", "≤ 0.5 s", 0.5)):
+    limits = {Action.SQUEEZE.value: ("≤ 0.25 s", 0.25), Action.PUSH_GRASP.value: ("≤ 0.5 s", 0.5)}
+    for action, (target, limit) in limits.items():
         row = next(
             (
                 r
