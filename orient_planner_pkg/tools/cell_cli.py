@@ -1,8 +1,12 @@
 """``orient-cell``: bring the cell up, or run the orienting job on it.
 
     orient-cell up [--no-sim] [--bag PATH | --no-bag] [--foxglove [PORT]] [--params-file FILE]
+                   [--respawn-delay S] [--respawn-max-delay S] [--max-restarts N] [--no-respawn]
+    orient-cell status [--log-dir DIR] [--json]
     orient-cell run --part PART --action squeeze|push-grasp --trials N --seed S [--json]
-                    [--bag PATH | --no-bag]
+                    [--bag PATH | --no-bag] [--link-timeout S] [--discovery-wait S]
+    (both up and run: [--discovery-range LOCALHOST|SUBNET|OFF|SYSTEM_DEFAULT]
+                      [--static-peers ADDR,...])
 
 ``PART`` is a part file or the name of a shipped part (``rectangle``, ``fourgon``, ``house``…).
 ``up`` runs until Ctrl-C or SIGTERM, then stops every child (bounded waits, no orphans).
@@ -15,9 +19,16 @@ section of a ROS 2 parameters file (``config/cell.yaml`` lists them all with the
 a node or parameter name that the cell does not have is refused before anything starts.
 ``run`` uses a cell already answering on the domain, or starts one for the job. With
 ``--json`` stdout holds exactly one JSON document; progress and logs go to stderr.
+``up`` supervises its children (:mod:`orient_planner_pkg.launch.supervision`): one that dies is
+restarted with a growing delay, lifecycle nodes are driven back to active, one that dies too
+often is given up on; ``<log dir>/cell_state.json`` holds each child's state, restarts and last
+exit, which ``status`` prints. ``--discovery-range SUBNET`` and ``--static-peers`` let a
+controller on another host reach the cell.
 
-Exit codes: 0 ok (``run``: every trial within 2°), 1 ``run``: some trial missed / ``up``: a
-child died, 2 the cell could not be started or a call failed, 130 interrupted.
+Exit codes: 0 ok (``run``: every trial within 2°; ``status``: every child running), 1 ``run``:
+some trial missed / ``up``: a child was given up on (or died, with ``--no-respawn``) /
+``status``: a child or the launcher is not running, 2 the cell could not be started, a call
+failed (``run``: also ``link_lost``, ``executor_lost``) or no state file, 130 interrupted.
 """
 
 from __future__ import annotations
