@@ -81,13 +81,19 @@ def test_a_node_killed_in_a_phase_is_reported_and_restarted_and_the_next_plan_ru
         # the executor answers failed, naming the step and the lost gripper, within its timeout
         assert result is not None, error
         assert result["ok"] is False and result["reason"] == "timeout", result
-        assert "gripper lost: no /gripper/state for" in result["message"], result
+        # silent, or already back but reset (a fast restart)
+        assert "gripper lost: " in result["message"], result
         assert outcome.answered_after_s < COMMAND_TIMEOUT_S + SLACK_S
-    elif node == "feeder_sim":  # killed just before the plan: lost, or back already
+    elif node == "feeder_sim":
+        # killed just before the plan: lost; or back already, reset, with the first command
+        # sent before it subscribed (the timeout then names the gripper's state)
         assert result is not None, error
         assert result["ok"] or (
             result["reason"] == "timeout"
-            and any(c in result["message"] for c in ("gripper lost", "no fresh gripper state"))
+            and any(
+                c in result["message"]
+                for c in ("gripper lost", "no fresh gripper state", "gripper phase 'idle'")
+            )
         ), result
     elif node == "executor" and phase != "idle":
         # the controller notices that the executor that took the call left the graph (when

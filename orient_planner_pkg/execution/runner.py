@@ -119,6 +119,7 @@ class PlanRunner:
         self._port = port
         self._seq = seq or SeqCounter()
         self._clock = clock
+        self._busy_seen = False  # a non-idle gripper state was seen during this run
 
     def run(
         self,
@@ -136,6 +137,7 @@ class PlanRunner:
         of = len(steps)
         done = 0
         current = 1
+        self._busy_seen = False
         try:
             on_status(StatusUpdate(0, of, ExecutionPhase.STARTING))
             self._prepare(settings, cancel)
@@ -214,6 +216,7 @@ class PlanRunner:
 
         def reached(state: TrackedState) -> bool:
             s = state.snapshot
+            self._note(s.phase)
             return (
                 s.phase in READY_PHASES
                 and angle_distance(s.jaw_angle_target, angle) <= tol
@@ -267,6 +270,7 @@ class PlanRunner:
 
         def finished(state: TrackedState) -> bool:
             s = state.snapshot
+            self._note(s.phase)
             return s.seq >= seq and s.phase == done_phase
 
         wait = self._port.wait_for(
@@ -283,6 +287,10 @@ class PlanRunner:
         if final is not None and _fresh_fault(final, stale_fault):
             raise _Stop(FailureReason.FAULT, f"{op} (seq {seq}): {_describe(final.snapshot)}")
 
+    def _note(self, phase: str) -> None:
+        if phase != "idle":
+            self._busy_seen = True
+
     def _timeout(self, last: TrackedState | None, detail: str) -> NoReturn:
         """Raise the failure for a timed-out wait: a fault if the gripper sits in one."""
         newest = self._port.latest or last
@@ -291,6 +299,13 @@ class PlanRunner:
         if newest is None:
             raise _Stop(FailureReason.TIMEOUT, f"{detail}; gripper lost: {_describe(None)}")
         age = self._clock() - newest.received_at
+        if self._busy_seen and newest.snapshot.phase == "idle":
+            # only a (re)started or reset gripper is idle: it lost what it was doing
+            raise _Stop(
+                FailureReason.TIMEOUT,
+                f"{detail}; gripper lost: it restarted or was reset during the plan "
+                f"(now {_describe(newest.snapshot)})",
+            )
         if age > STALE_STATE_S:
             # the gripper (or its driver, or the link to it) stopped publishing: say so first
             raise _Stop(
