@@ -1,8 +1,12 @@
 """``orient-cell``: bring the cell up, or run the orienting job on it.
 
     orient-cell up [--no-sim] [--bag PATH | --no-bag] [--foxglove [PORT]] [--params-file FILE]
+                   [--respawn-delay S] [--respawn-max-delay S] [--max-restarts N] [--no-respawn]
+    orient-cell status [--log-dir DIR] [--json]
     orient-cell run --part PART --action squeeze|push-grasp --trials N --seed S [--json]
-                    [--bag PATH | --no-bag]
+                    [--bag PATH | --no-bag] [--link-timeout S] [--discovery-wait S]
+    (both up and run: [--discovery-range LOCALHOST|SUBNET|OFF|SYSTEM_DEFAULT]
+                      [--static-peers ADDR,...])
 
 ``PART`` is a part file or the name of a shipped part (``rectangle``, ``fourgon``, ``house``…).
 ``up`` runs until Ctrl-C or SIGTERM, then stops every child (bounded waits, no orphans).
@@ -15,6 +19,11 @@ section of a ROS 2 parameters file (``config/cell.yaml`` lists them all with the
 a node or parameter name that the cell does not have is refused before anything starts.
 ``run`` uses a cell already answering on the domain, or starts one for the job. With
 ``--json`` stdout holds exactly one JSON document; progress and logs go to stderr.
+``up`` supervises its children (:mod:`orient_planner_pkg.launch.supervision`): one that dies is
+restarted with a growing delay, lifecycle nodes are driven back to active, one that dies too
+often is given up on; ``<log dir>/cell_state.json`` holds each child's state, restarts and last
+exit, which ``status`` prints. ``--discovery-range SUBNET`` and ``--static-peers`` let a
+controller on another host reach the cell.
 
 Before its trials ``run`` prints the part's feasibility (from its ``thickness``, or the
 simulator's default thickness when it gives none): a part taller than its narrowest width is
@@ -30,7 +39,7 @@ Exit codes:
   2    bad input: the part file, the part (outline, thickness, mass…) or a parameters file was
        refused, or a node refused a parameter value; ``status``: no cell state to read
   4    the cell could not start (a child died or never became ready, a cell already runs), or
-       stopped answering during the job
+       stopped answering during the job (``run``: ``link_lost``, ``executor_lost``)
   130  interrupted (SIGINT/SIGTERM)
 """
 
