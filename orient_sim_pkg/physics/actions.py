@@ -34,9 +34,8 @@ import math
 from collections import deque
 
 from ..backend import ActionOutcome, Fault, StepMonitor
-from .settings import SimSettings
+from .scaling import Dynamics
 from .world import (
-    HOLD_FORCE,
     LINK_FLOAT,
     LINK_JAW_A,
     LINK_JAW_B,
@@ -46,13 +45,12 @@ from .world import (
 )
 
 CHECK_EVERY = 10
+FOLLOW_GAIN = 0.05
+FOLLOW_FORCE = 4.0
+"""Share of jaw B's opening error to jaw A that :func:`_follow` corrects per step."""
+APPROACH_LOOKAHEAD = 1.0
+"""How far (in jaw lengths) the push looks for the part ahead of the pushing jaw."""
 """Steps between part checks and settle samples."""
-MIN_GAP = 0.0005
-"""A closing gap below this (m) means there was nothing between the jaws."""
-POSITION_TOL = 2e-5
-"""A prismatic joint within this (m) of its target has arrived."""
-NEAR_PART = 0.003
-"""A closing jaw this close to the part (m) slows to ``squeeze_speed`` before it touches."""
 ANGLE_TOL = 2e-4
 """The wrist within this (rad) of its target has arrived."""
 
@@ -62,7 +60,7 @@ class _Run:
 
     def __init__(self, world: FeederWorld, monitor: StepMonitor | None) -> None:
         self.world = world
-        self.settings: SimSettings = world.settings
+        self.settings: Dynamics = world.physics
         self.monitor = monitor
         self.steps = 0
         self.limit = math.ceil(self.settings.action_timeout / self.settings.time_step)
@@ -89,7 +87,7 @@ class _Run:
 
 def check_part(world: FeederWorld) -> Fault | None:
     """A fault if the part has tipped over or left the jaws, else None."""
-    s = world.settings
+    s = world.physics
     pose = world.part_pose()
     if pose.tilt > s.tilt_limit:
         return Fault(
@@ -105,20 +103,21 @@ def check_part(world: FeederWorld) -> Fault | None:
     if abs(along) > s.jaw_length / 2.0:
         return Fault("part_left_jaws", f"the part slid {abs(along):.3f} m along the jaws")
     centre = push + flt
-    if not centre - qa - 0.001 <= across <= centre + qb + 0.001:
+    slack = s.between_jaws_tol
+    if not centre - qa - slack <= across <= centre + qb + slack:
         return Fault("part_left_jaws", "the part's centre of mass is not between the jaws")
     return None
 
 
 def _hold_wrist(world: FeederWorld) -> None:
     yaw, push, _, _, _ = world.joint_positions()
-    world.motor_position(LINK_YAW, yaw, max_velocity=10.0, force=HOLD_FORCE)
-    world.motor_position(LINK_PUSH, push, max_velocity=1.0, force=HOLD_FORCE)
+    world.motor_position(LINK_YAW, yaw, max_velocity=10.0, force=world.physics.hold_force)
+    world.motor_position(LINK_PUSH, push, max_velocity=1.0, force=world.physics.hold_force)
 
 
 def _lock_float(world: FeederWorld) -> None:
     flt = world.joint_positions()[LINK_FLOAT]
-    world.motor_position(LINK_FLOAT, flt, max_velocity=1.0, force=HOLD_FORCE)
+    world.motor_position(LINK_FLOAT, flt, max_velocity=1.0, force=world.physics.hold_force)
 
 
 def _hold_jaws(world: FeederWorld, force: float) -> None:
@@ -129,12 +128,14 @@ def _hold_jaws(world: FeederWorld, force: float) -> None:
 
 def rotate(world: FeederWorld, target: float, monitor: StepMonitor | None = None) -> ActionOutcome:
     """Turn the open gripper to jaw angle ``target`` (rad, world)."""
-    s = world.settings
+    s = world.physics
     run = _Run(world, monitor)
     _hold_wrist(world)
     _lock_float(world)
-    _hold_jaws(world, HOLD_FORCE)
-    world.motor_position(LINK_YAW, target, max_velocity=s.rotate_speed, force=HOLD_FORCE)
+    _hold_jaws(world, world.physics.hold_force)
+    world.motor_position(
+        LINK_YAW, target, max_velocity=s.rotate_speed, force=world.physics.hold_force
+    )
     while True:
         fault = run.step()
         if fault is not None:
@@ -146,7 +147,9 @@ def rotate(world: FeederWorld, target: float, monitor: StepMonitor | None = None
         yaw = world.joint_positions()[LINK_YAW]
         if abs(yaw - target) < ANGLE_TOL:
             world.snap_joint(LINK_YAW, target)
-            world.motor_position(LINK_YAW, target, max_velocity=10.0, force=HOLD_FORCE)
+            world.motor_position(
+                LINK_YAW, target, max_velocity=10.0, force=world.physics.hold_force
+            )
             return run.outcome()
 
 
@@ -167,18 +170,53 @@ def _set_closing_mode(
     that slope is flat, and a fast squeeze there throws or tips it), so the squeeze forces are
     equal and opposite.
     """
-    s = world.settings
+    s = world.physics
     a, b = contacts
     if a and b:
+        # One actuator (see _follow): jaw A's motor closes, jaw B follows it.
+        world.balance_jaws()
         world.motor_velocity(LINK_FLOAT, 0.0, force=0.0)
-        for link in (LINK_JAW_A, LINK_JAW_B):
-            world.motor_velocity(link, -s.squeeze_speed, force=s.jaw_force)
+        world.motor_velocity(LINK_JAW_A, -s.squeeze_speed, force=s.jaw_force)
+        _follow(world)
         return
     _lock_float(world)
     free = 2.0 * s.jaw_speed if a or b else s.jaw_speed
     for link, touching, close_by in ((LINK_JAW_A, a, near[0]), (LINK_JAW_B, b, near[1])):
         speed = 0.0 if touching else s.squeeze_speed if close_by else free
         world.motor_velocity(link, -speed, force=s.jaw_force)
+
+
+def _follow(world: FeederWorld) -> None:
+    """Jaw B mirrors jaw A (the same opening, held stiff), for the next step: one actuator on a
+    floating mount. The float is free, so the mount takes no net force and the part is pressed
+    by two equal and opposite forces, ``jaw_force`` at most. Two independent velocity-controlled
+    jaws stalled against the part with unequal forces; the free float then carried the net
+    force along the redundant mode (float + δ, jaw A + δ, jaw B − δ), the part was dragged
+    along the closing axis and kept turning, and the squeeze never settled."""
+    s = world.physics
+    _, _, _, qa, qb = world.joint_positions()
+    va = world.joint_velocities()[LINK_JAW_A]
+    target = va + FOLLOW_GAIN * (qa - qb) / s.time_step
+    world.motor_velocity(LINK_JAW_B, target, force=FOLLOW_FORCE * s.jaw_force)
+
+
+def _drift(samples: deque[tuple[float, float]]) -> tuple[float, float]:
+    """How far gap and yaw moved over the window: the difference of the means of its two
+    halves. A part pressed at its minimum chatters by up to a few tenths of a degree and tens
+    of µm (contacts at a vertex coming and going); the range over the window then never fell
+    below the tolerances and such squeezes timed out. The drift is what tells a part still
+    turning from one that has arrived."""
+    half = len(samples) // 2
+    first = list(samples)[:half]
+    second = list(samples)[half:]
+
+    def mean(values: list[tuple[float, float]], k: int) -> float:
+        return sum(v[k] for v in values) / len(values)
+
+    return (
+        abs(mean(second, 0) - mean(first, 0)),
+        abs(mean(second, 1) - mean(first, 1)),
+    )
 
 
 def close(world: FeederWorld, monitor: StepMonitor | None = None) -> ActionOutcome:
@@ -191,29 +229,31 @@ def close(world: FeederWorld, monitor: StepMonitor | None = None) -> ActionOutco
     turns the part down its radius function, across maxima of its diameter function); instead
     the contacts are read every step and the motors switched (:func:`_set_closing_mode`).
     """
-    s = world.settings
+    s = world.physics
     run = _Run(world, monitor)
     _hold_wrist(world)
     contacts = world.jaw_contacts()
-    near = world.jaws_near_part(NEAR_PART)
+    near = world.jaws_near_part(s.near_part)
     _set_closing_mode(world, contacts, near)
     window = max(2, round(s.settle_time / (CHECK_EVERY * s.time_step)))
     samples: deque[tuple[float, float]] = deque(maxlen=window)
     last_yaw = world.part_pose().yaw
     unwrapped = last_yaw
     while True:
+        if all(contacts):
+            _follow(world)
         fault = run.step()
         if fault is not None:
             return run.outcome(fault)
         now = world.jaw_contacts()
-        now_near = world.jaws_near_part(NEAR_PART) if not all(now) else (True, True)
+        now_near = world.jaws_near_part(s.near_part) if not all(now) else (True, True)
         if now != contacts or now_near != near:
             contacts, near = now, now_near
             _set_closing_mode(world, contacts, near)
         if run.steps % CHECK_EVERY:
             continue
         gap = world.readings().gap
-        if gap < MIN_GAP:
+        if gap < s.min_gap:
             return run.outcome(
                 Fault("nothing_between_jaws", "the jaws closed without meeting the part")
             )
@@ -225,10 +265,8 @@ def close(world: FeederWorld, monitor: StepMonitor | None = None) -> ActionOutco
             continue
         samples.append((gap, unwrapped))
         if len(samples) == window:
-            gaps = [g for g, _ in samples]
-            yaws = [y for _, y in samples]
-            still_gap = max(gaps) - min(gaps) < s.settle_gap_tol
-            if still_gap and max(yaws) - min(yaws) < s.settle_yaw_tol:
+            gap_drift, yaw_drift = _drift(samples)
+            if gap_drift < s.settle_gap_tol and yaw_drift < s.settle_yaw_tol:
                 world.balance_jaws()
                 return run.outcome()
 
@@ -237,19 +275,21 @@ def open_jaws(
     world: FeederWorld, open_half: float, monitor: StepMonitor | None = None
 ) -> ActionOutcome:
     """Open both jaws to ``open_half`` (m each side), then centre the wrist on the jaws."""
-    s = world.settings
+    s = world.physics
     run = _Run(world, monitor)
     world.balance_jaws()
     _hold_wrist(world)
     _lock_float(world)
     for link in (LINK_JAW_A, LINK_JAW_B):
-        world.motor_position(link, open_half, max_velocity=s.open_speed, force=HOLD_FORCE)
+        world.motor_position(
+            link, open_half, max_velocity=s.open_speed, force=world.physics.hold_force
+        )
     while True:
         fault = run.step()
         if fault is not None:
             return run.outcome(fault)
         _, _, _, qa, qb = world.joint_positions()
-        if abs(qa - open_half) < POSITION_TOL and abs(qb - open_half) < POSITION_TOL:
+        if abs(qa - open_half) < s.position_tol and abs(qb - open_half) < s.position_tol:
             break
     recentre(world, open_half)
     return run.outcome(check_part(world))
@@ -261,14 +301,22 @@ def recentre(world: FeederWorld, open_half: float) -> None:
     world.set_gripper(wrist=world.jaws_midpoint(), yaw=yaw, push=0.0, flt=0.0, jaw=open_half)
     _hold_wrist(world)
     _lock_float(world)
-    _hold_jaws(world, HOLD_FORCE)
+    _hold_jaws(world, world.physics.hold_force)
 
 
-def _travel(run: _Run, target: float, speed: float) -> ActionOutcome:
+def _travel(
+    run: _Run,
+    target: float,
+    speed: float,
+    approach: float | None = None,
+) -> ActionOutcome:
     """Move the push joint to ``target`` (m) on a trapezoidal profile: at most ``speed`` (m/s),
     accelerating and braking at ``gripper_accel`` (m/s²). An instant jump to full speed would
     hit whatever the jaws touch or hold with a large inertial force (at 0.5 m/s in one 1 ms
-    step, 500 m/s², more than the grip) and turn the part."""
+    step, 500 m/s², more than the grip) and turn the part.
+
+    With ``approach`` (m/s), the pushing jaw A moves at up to that speed until it is about to
+    touch the part, braking at ``gripper_accel`` so that it meets the part at ``speed``."""
     world, s = run.world, run.settings
     start = world.joint_positions()[LINK_PUSH]
     total = abs(target - start)
@@ -276,34 +324,52 @@ def _travel(run: _Run, target: float, speed: float) -> ActionOutcome:
         travelled = min(total, abs(world.joint_positions()[LINK_PUSH] - start))
         ramp_up = math.sqrt(2.0 * s.gripper_accel * travelled) + s.gripper_accel * s.time_step
         ramp_down = math.sqrt(2.0 * s.gripper_accel * (total - travelled))
-        velocity = max(1e-3, min(speed, ramp_up, ramp_down))
-        world.motor_position(LINK_PUSH, target, max_velocity=velocity, force=HOLD_FORCE)
+        limit = speed
+        if approach is not None:
+            ahead = world.distance_to_part(LINK_JAW_A, APPROACH_LOOKAHEAD * s.jaw_length)
+            if ahead > s.near_part:
+                limit = min(approach, math.sqrt(speed**2 + 2.0 * s.gripper_accel * ahead))
+            else:
+                approach = None  # in contact from here on: push at ``speed``
+        velocity = max(1e-3, min(limit, ramp_up, ramp_down))
+        world.motor_position(
+            LINK_PUSH, target, max_velocity=velocity, force=world.physics.hold_force, gain=0.5
+        )
         fault = run.step()
         if fault is not None:
             return run.outcome(fault)
-        if abs(world.joint_positions()[LINK_PUSH] - target) < POSITION_TOL:
+        if abs(world.joint_positions()[LINK_PUSH] - target) < s.position_tol:
             return run.outcome(check_part(world))
 
 
 def push(world: FeederWorld, distance: float, monitor: StepMonitor | None = None) -> ActionOutcome:
     """Translate the open gripper by ``distance`` (m) along (−sin α, cos α)."""
-    s = world.settings
+    s = world.physics
     run = _Run(world, monitor)
     _hold_wrist(world)
     _lock_float(world)
-    _hold_jaws(world, HOLD_FORCE)
-    return _travel(run, world.joint_positions()[LINK_PUSH] + distance, s.push_speed)
+    _hold_jaws(world, world.physics.hold_force)
+    target = world.joint_positions()[LINK_PUSH] + distance
+    return _travel(run, target, s.push_speed, approach=s.retract_speed)
 
 
 def retract(world: FeederWorld, monitor: StepMonitor | None = None) -> ActionOutcome:
     """Translate the gripper back to push 0, jaws holding what they hold."""
-    s = world.settings
+    s = world.physics
     run = _Run(world, monitor)
     _hold_wrist(world)
     _lock_float(world)
-    for link in (LINK_JAW_A, LINK_JAW_B):  # keep squeezing: a grip, not a position hold
-        world.motor_velocity(link, -s.squeeze_speed, force=s.jaw_force)
-    return _travel(run, 0.0, s.retract_speed)
+    # The gripper clamps the squeezed part for the move (a non-backdrivable grip: the gap
+    # cannot open, so the part cannot turn). Jaws that kept pressing in the simulation did
+    # not: velocity-controlled jaws pressed with a fraction of their force (their contacts
+    # settled where the jaws stood still) and let the part turn over a shallow maximum of its
+    # diameter function; force-controlled ones float and did not drag it.
+    _hold_jaws(world, s.hold_force)
+    world.clamp_part(s.hold_force)
+    try:
+        return _travel(run, 0.0, s.retract_speed)
+    finally:
+        world.release_part()
 
 
 def settle(world: FeederWorld, duration: float) -> ActionOutcome:
@@ -311,8 +377,8 @@ def settle(world: FeederWorld, duration: float) -> ActionOutcome:
     run = _Run(world, None)
     _hold_wrist(world)
     _lock_float(world)
-    _hold_jaws(world, HOLD_FORCE)
-    for _ in range(max(1, round(duration / world.settings.time_step))):
+    _hold_jaws(world, world.physics.hold_force)
+    for _ in range(max(1, round(duration / world.physics.time_step))):
         fault = run.step()
         if fault is not None:
             return run.outcome(fault)

@@ -18,6 +18,7 @@ from ..backend import ActionOutcome, Fault, GripperReadings, StepMonitor
 from ..errors import PlacementError, SimulatorClosedError
 from . import actions
 from .part_body import PartBody, part_body
+from .scaling import dynamics_for
 from .settings import SimSettings
 from .world import FeederWorld, JawBox, Pose
 
@@ -124,6 +125,7 @@ class FeederSim:
             raise SimulatorClosedError("the simulator is closed")
         s = self._settings
         body = part_body(part, thickness=s.part_thickness, density=s.part_density)
+        d = dynamics_for(s, body)
         rng = np.random.default_rng(seed)
         if yaw is None:
             yaw = float(rng.uniform(0.0, 2.0 * math.pi))
@@ -132,17 +134,17 @@ class FeederSim:
         c, sn = math.cos(yaw), math.sin(yaw)
         com_rot = (c * body.com[0] - sn * body.com[1], sn * body.com[0] + c * body.com[1])
         if position is None:
-            r = s.random_offset * math.sqrt(float(rng.uniform()))
+            r = d.random_offset * math.sqrt(float(rng.uniform()))
             t = float(rng.uniform(0.0, 2.0 * math.pi))
             position = (r * math.cos(t) - com_rot[0], r * math.sin(t) - com_rot[1])
         if not all(math.isfinite(v) for v in position):
             raise PlacementError("position must be finite", field="position")
         com_world = (position[0] + com_rot[0], position[1] + com_rot[1])
         reach = math.hypot(*com_world) + body.radius
-        if reach > s.jaw_length / 2.0:
+        if reach > d.jaw_length / 2.0:
             raise PlacementError(
                 f"the part would reach {reach:.3f} m from the wrist, beyond the jaws' "
-                f"half length {s.jaw_length / 2.0:.3f} m",
+                f"half length {d.jaw_length / 2.0:.3f} m",
                 field="position",
             )
         if self._world is None or self._world.settings != s:
@@ -150,7 +152,7 @@ class FeederSim:
                 self._world.close()
             self._world = FeederWorld(s, gui=self._gui)
         world = self._world
-        self._open_half = reach + OPEN_MARGIN * body.radius + s.jaw_clearance
+        self._open_half = reach + OPEN_MARGIN * body.radius + d.jaw_clearance
         world.set_part(body)
         world.set_gripper(wrist=(0.0, 0.0), yaw=0.0, push=0.0, flt=0.0, jaw=self._open_half)
         world.place_part(yaw, position)
@@ -190,8 +192,8 @@ class FeederSim:
             part = self.world.part
             diameter = part.diameter if part is not None else 0.0
             distance = self._open_half + (self._settings.push_diameters - 1.0) * diameter
-            distance = min(max(distance, 0.0), self._settings.jaw_length)
-        if not (math.isfinite(distance) and 0.0 <= distance <= self._settings.jaw_length):
+            distance = min(max(distance, 0.0), self.world.physics.jaw_length)
+        if not (math.isfinite(distance) and 0.0 <= distance <= self.world.physics.jaw_length):
             return ActionOutcome(
                 Fault("bad_command", f"push distance {distance!r} m is not in [0, jaw length]"),
                 0.0,

@@ -33,17 +33,17 @@ class ParamSpec:
 PARAMETERS: tuple[ParamSpec, ...] = (
     ParamSpec("time_step", 0.002, 0.0002, 0.005, "s", "physics time step"),
     ParamSpec("solver_iterations", 100, 10, 1000, "", "constraint solver iterations", "int"),
-    ParamSpec("jaw_speed", 0.1, 0.002, 0.5, "m/s", "closing speed of each jaw"),
+    ParamSpec("jaw_speed", 0.3, 0.002, 0.5, "m/s", "closing speed of each jaw"),
     ParamSpec("squeeze_speed", 0.02, 0.001, 0.5, "m/s", "closing speed once both jaws touch"),
     ParamSpec("jaw_force", 10.0, 0.5, 50.0, "N", "closing force of each jaw (equal)"),
     ParamSpec("open_speed", 0.5, 0.002, 1.0, "m/s", "opening speed of each jaw"),
-    ParamSpec("push_speed", 0.3, 0.002, 0.5, "m/s", "gripper speed when pushing"),
+    ParamSpec("push_speed", 0.15, 0.002, 0.5, "m/s", "gripper speed when pushing"),
     ParamSpec("retract_speed", 0.5, 0.002, 1.0, "m/s", "gripper speed when retracting"),
-    ParamSpec("gripper_accel", 2.0, 0.05, 50.0, "m/s^2", "push/retract acceleration"),
+    ParamSpec("gripper_accel", 1.0, 0.05, 50.0, "m/s^2", "push/retract acceleration"),
     ParamSpec("rotate_speed", 2.0, 0.05, 20.0, "rad/s", "gripper rotation speed"),
     ParamSpec("jaw_friction", 0.0, 0.0, 1.0, "", "part-jaw friction coefficient"),
-    ParamSpec("table_friction", 0.4, 0.05, 1.5, "", "part-table friction coefficient"),
-    ParamSpec("part_thickness", 0.01, 0.001, 0.1, "m", "extrusion height of the part"),
+    ParamSpec("table_friction", 0.2, 0.05, 1.5, "", "part-table friction coefficient"),
+    ParamSpec("part_thickness", 0.01, 0.0002, 0.1, "m", "extrusion height of the part"),
     ParamSpec("part_density", 1200.0, 10.0, 20000.0, "kg/m^3", "density of the part"),
     ParamSpec("jaw_length", 0.4, 0.05, 2.0, "m", "length of each jaw along its face"),
     ParamSpec("jaw_clearance", 0.01, 0.001, 0.2, "m", "free space beside the part, jaws open"),
@@ -65,16 +65,16 @@ class SimSettings:
 
     time_step: float = 0.002
     solver_iterations: int = 100
-    jaw_speed: float = 0.1
+    jaw_speed: float = 0.3
     squeeze_speed: float = 0.02
     jaw_force: float = 10.0
     open_speed: float = 0.5
-    push_speed: float = 0.3
+    push_speed: float = 0.15
     retract_speed: float = 0.5
-    gripper_accel: float = 2.0
+    gripper_accel: float = 1.0
     rotate_speed: float = 2.0
     jaw_friction: float = 0.0
-    table_friction: float = 0.4
+    table_friction: float = 0.2
     part_thickness: float = 0.01
     part_density: float = 1200.0
     jaw_length: float = 0.4

@@ -35,21 +35,12 @@ import pybullet as pb
 from ..backend import GripperReadings
 from ..errors import SimulatorClosedError
 from .part_body import PartBody
+from .scaling import ERP, Dynamics, dynamics_for
 from .settings import SimSettings
 
-JAW_THICKNESS = 0.02
-"""Jaw box thickness across the closing axis (m)."""
-JAW_HEIGHT = 0.03
-"""Jaw box height (m)."""
-JAW_LIFT = 0.002
-"""Gap between the table and the jaws' lower edge (m)."""
-JAW_MASS = 0.02
-CARRIAGE_MASS = 0.01
-HOLD_FORCE = 200.0
-"""Force (N) or torque (N·m) of the joints that hold or move the wrist."""
 GRAVITY = 9.81
 PART_DROP = 0.0005
-"""Height above the table a part is placed at (m); it settles onto the table."""
+"""Height above the table a part is placed at (m, reference part); it settles onto the table."""
 
 LINK_YAW, LINK_PUSH, LINK_FLOAT, LINK_JAW_A, LINK_JAW_B = range(5)
 JOINT_NAMES = ("gripper_yaw", "gripper_push", "gripper_float", "jaw_a", "jaw_b")
@@ -102,17 +93,14 @@ class FeederWorld:
         self._part: int | None = None
         self._part_key: tuple[object, ...] | None = None
         self._part_inertial: tuple[Any, Any] = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))
+        self._gripper: int = -1
+        self._gripper_key: tuple[float, ...] | None = None
         self.part: PartBody | None = None
+        self._physics: Dynamics | None = None
+        self._clamp: int | None = None
         c = self._client
         pb.resetSimulation(physicsClientId=c)
         pb.setGravity(0, 0, -GRAVITY, physicsClientId=c)
-        pb.setPhysicsEngineParameter(
-            fixedTimeStep=settings.time_step,
-            numSubSteps=0,
-            numSolverIterations=settings.solver_iterations,
-            deterministicOverlappingPairs=1,
-            physicsClientId=c,
-        )
         plane = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=c)
         self._table = pb.createMultiBody(0, plane, physicsClientId=c)
         pb.changeDynamics(
@@ -124,37 +112,67 @@ class FeederWorld:
             restitution=0.0,
             physicsClientId=c,
         )
-        self._gripper = self._build_gripper()
+
+    @property
+    def physics(self) -> Dynamics:
+        """The working values for the loaded part (:func:`.scaling.dynamics_for`).
+
+        Raises SimulatorClosedError before :meth:`set_part`."""
+        if self._physics is None:
+            raise SimulatorClosedError("no part loaded")
+        return self._physics
 
     # ----------------------------------------------------------------- building
-    def _build_gripper(self) -> int:
-        c, s = self._client, self.settings
-        half = (s.jaw_length / 2.0, JAW_THICKNESS / 2.0, JAW_HEIGHT / 2.0)
+    def _set_engine(self, d: Dynamics) -> None:
+        pb.setPhysicsEngineParameter(
+            fixedTimeStep=d.time_step,
+            numSubSteps=0,
+            numSolverIterations=d.solver_iterations,
+            deterministicOverlappingPairs=1,
+            erp=ERP,
+            contactERP=ERP,
+            frictionERP=ERP,
+            contactBreakingThreshold=d.contact_breaking,
+            physicsClientId=self._client,
+        )
+
+    def _build_gripper(self, d: Dynamics) -> int:
+        """The gripper for the working values ``d``: each jaw a capsule along the jaw, its axis
+        at the part's mid height, its inner surface the jaw face (link frame y = 0)."""
+        c = self._client
+        along_x = pb.getQuaternionFromEuler((0.0, math.pi / 2.0, 0.0))
         shapes = []
         visuals = []
         for sign in (-1.0, 1.0):
-            offset = (0.0, sign * JAW_THICKNESS / 2.0, 0.0)
+            offset = (0.0, sign * d.jaw_radius, 0.0)
             shapes.append(
                 pb.createCollisionShape(
-                    pb.GEOM_BOX, halfExtents=half, collisionFramePosition=offset, physicsClientId=c
+                    pb.GEOM_CAPSULE,
+                    radius=d.jaw_radius,
+                    height=d.jaw_length,
+                    collisionFramePosition=offset,
+                    collisionFrameOrientation=along_x,
+                    physicsClientId=c,
                 )
             )
             visuals.append(
                 pb.createVisualShape(
-                    pb.GEOM_BOX,
-                    halfExtents=half,
+                    pb.GEOM_CAPSULE,
+                    radius=d.jaw_radius,
+                    length=d.jaw_length,
                     visualFramePosition=offset,
+                    visualFrameOrientation=along_x,
                     rgbaColor=(0.3, 0.3, 0.8, 1.0),
                     physicsClientId=c,
                 )
             )
-        z = JAW_LIFT + JAW_HEIGHT / 2.0
         zero = (0.0, 0.0, 0.0)
         ident = (0.0, 0.0, 0.0, 1.0)
+        carriage, jaw = d.carriage_mass, d.jaw_mass
         body = pb.createMultiBody(
             baseMass=0.0,
-            basePosition=(0.0, 0.0, z),
-            linkMasses=[CARRIAGE_MASS, CARRIAGE_MASS, CARRIAGE_MASS, JAW_MASS, JAW_MASS],
+            basePosition=(0.0, 0.0, d.jaw_z),
+            linkMasses=[carriage, carriage, carriage, jaw, jaw],
             linkCollisionShapeIndices=[-1, -1, -1, shapes[0], shapes[1]],
             linkVisualShapeIndices=[-1, -1, -1, visuals[0], visuals[1]],
             linkPositions=[zero] * 5,
@@ -163,8 +181,8 @@ class FeederWorld:
                 zero,
                 zero,
                 zero,
-                (0.0, -JAW_THICKNESS / 2.0, 0.0),
-                (0.0, JAW_THICKNESS / 2.0, 0.0),
+                (0.0, -d.jaw_radius, 0.0),
+                (0.0, d.jaw_radius, 0.0),
             ],
             linkInertialFrameOrientations=[ident] * 5,
             linkParentIndices=[0, 1, 2, 3, 3],
@@ -178,10 +196,10 @@ class FeederWorld:
             linkJointAxis=[(0, 0, 1), (0, 1, 0), (0, 1, 0), (0, -1, 0), (0, 1, 0)],
             physicsClientId=c,
         )
-        carriage_inertia = (1e-4, 1e-4, 1e-4)
+        carriage_inertia = (d.carriage_inertia,) * 3
         for link in (LINK_YAW, LINK_PUSH, LINK_FLOAT):
             pb.changeDynamics(body, link, localInertiaDiagonal=carriage_inertia, physicsClientId=c)
-        jaw_friction = s.jaw_friction / s.table_friction
+        jaw_friction = d.jaw_friction / d.table_friction
         for link in (LINK_JAW_A, LINK_JAW_B):
             pb.changeDynamics(
                 body,
@@ -202,7 +220,8 @@ class FeederWorld:
         return int(body)
 
     def set_part(self, part: PartBody) -> None:
-        """Make ``part`` the simulated part (a new body unless it is the one already loaded)."""
+        """Make ``part`` the simulated part (a new body unless it is the one already loaded),
+        with the gripper and engine settings of its working values."""
         c = self._check()
         if self._part is not None and self._part_key == part.key():
             self.part = part
@@ -210,6 +229,14 @@ class FeederWorld:
         if self._part is not None:
             pb.removeBody(self._part, physicsClientId=c)
             self._part = None
+        d = dynamics_for(self.settings, part)
+        self._physics = d
+        self._set_engine(d)
+        if self._gripper_key != d.gripper_key() or self._gripper < 0:
+            if self._gripper >= 0:
+                pb.removeBody(self._gripper, physicsClientId=c)
+            self._gripper = self._build_gripper(d)
+            self._gripper_key = d.gripper_key()
         t = part.thickness
         prism = [(float(x), float(y), z) for z in (0.0, t) for x, y in part.hull]
         shape = pb.createCollisionShape(pb.GEOM_MESH, vertices=prism, physicsClientId=c)
@@ -239,12 +266,13 @@ class FeederWorld:
         pb.changeDynamics(
             body,
             -1,
-            lateralFriction=self.settings.table_friction,
+            lateralFriction=d.table_friction,
             spinningFriction=0.0,
             rollingFriction=0.0,
             restitution=0.0,
             physicsClientId=c,
         )
+        pb.changeDynamics(body, -1, collisionMargin=d.part_margin, physicsClientId=c)
         pb.changeDynamics(body, -1, linearDamping=0.0, angularDamping=0.0, physicsClientId=c)
         self._part, self._part_key, self.part = int(body), part.key(), part
         self._part_inertial = inertial
@@ -291,7 +319,9 @@ class FeederWorld:
         c = self._check()
         if self._part is None:
             raise SimulatorClosedError("no part loaded")
-        frame = ((position[0], position[1], PART_DROP), yaw_quaternion(yaw))
+        d = self.physics
+        drop = d.part_margin + PART_DROP * d.length_scale
+        frame = ((position[0], position[1], drop), yaw_quaternion(yaw))
         pos, orn = pb.multiplyTransforms(*frame, *self._part_inertial, physicsClientId=c)
         pb.resetBasePositionAndOrientation(self._part, pos, orn, physicsClientId=c)
         pb.resetBaseVelocity(self._part, (0, 0, 0), (0, 0, 0), physicsClientId=c)
@@ -315,13 +345,19 @@ class FeederWorld:
         return (float(pos[0]), float(pos[1]), float(pos[2]))
 
     def jaw_contacts(self) -> tuple[bool, bool]:
-        """Whether jaw A and jaw B touched the part in the last step."""
+        """Whether jaw A and jaw B touched the part in the last step: a contact point no
+        farther apart than the working ``touch_distance``. pybullet keeps a manifold's points
+        until they are ``contactBreakingThreshold`` apart, so a jaw that has just let go (or
+        has not quite arrived) still has points; counting those as touching stopped a closing
+        jaw short of a small part."""
         c = self._check()
         if self._part is None:
             return (False, False)
+        touch = self.physics.touch_distance
         return tuple(  # type: ignore[return-value]
-            bool(
-                pb.getContactPoints(
+            any(
+                float(p[8]) <= touch
+                for p in pb.getContactPoints(
                     bodyA=self._gripper, bodyB=self._part, linkIndexA=link, physicsClientId=c
                 )
             )
@@ -339,6 +375,20 @@ class FeederWorld:
         )
         links = {int(p[3]) for p in points}
         return (LINK_JAW_A in links, LINK_JAW_B in links)
+
+    def distance_to_part(self, link: int, limit: float) -> float:
+        """Distance (m) from a jaw link to the part, ``limit`` if farther (or no part)."""
+        c = self._check()
+        if self._part is None:
+            return limit
+        points = pb.getClosestPoints(
+            bodyA=self._gripper,
+            bodyB=self._part,
+            distance=limit,
+            linkIndexA=link,
+            physicsClientId=c,
+        )
+        return min([float(p[8]) for p in points], default=limit)
 
     # ------------------------------------------------------------------ gripper
     def joint_positions(self) -> tuple[float, float, float, float, float]:
@@ -378,9 +428,10 @@ class FeederWorld:
         return (ca * dx + sa * dy, -sa * dx + ca * dy)
 
     def jaw_boxes(self) -> tuple[JawBox, JawBox]:
-        """World boxes of jaw A and jaw B."""
+        """World boxes of jaw A and jaw B (the capsules' bounding boxes, capped ends left out)."""
         c = self._check()
-        size = (self.settings.jaw_length, JAW_THICKNESS, JAW_HEIGHT)
+        d = self.physics
+        size = (d.jaw_length, 2.0 * d.jaw_radius, 2.0 * d.jaw_radius)
         out = []
         for link in (LINK_JAW_A, LINK_JAW_B):
             state = pb.getLinkState(
@@ -396,7 +447,7 @@ class FeederWorld:
     ) -> None:
         """Teleport the gripper (at rest): wrist xy, joint positions; both jaws open ``jaw``."""
         c = self._check()
-        z = JAW_LIFT + JAW_HEIGHT / 2.0
+        z = self.physics.jaw_z
         pb.resetBasePositionAndOrientation(
             self._gripper, (wrist[0], wrist[1], z), (0, 0, 0, 1), physicsClientId=c
         )
@@ -421,9 +472,10 @@ class FeederWorld:
         pb.resetJointState(self._gripper, link, value, 0.0, physicsClientId=self._check())
 
     def motor_position(
-        self, link: int, target: float, *, max_velocity: float, force: float
+        self, link: int, target: float, *, max_velocity: float, force: float, gain: float = 0.1
     ) -> None:
-        """Drive one joint to ``target`` no faster than ``max_velocity`` with ``force``."""
+        """Drive one joint to ``target`` no faster than ``max_velocity`` with ``force``;
+        ``gain`` is pybullet's positionGain (the share of the error corrected per step)."""
         pb.setJointMotorControl2(
             self._gripper,
             link,
@@ -431,8 +483,62 @@ class FeederWorld:
             targetPosition=target,
             maxVelocity=max_velocity,
             force=force,
+            positionGain=gain,
             physicsClientId=self._check(),
         )
+
+    def motor_force(self, link: int, force: float) -> None:
+        """Push one joint with ``force`` (N, along its axis) for the next step only (its
+        velocity motor must be off: :meth:`motor_velocity` with force 0)."""
+        pb.setJointMotorControl2(
+            self._gripper, link, pb.TORQUE_CONTROL, force=force, physicsClientId=self._check()
+        )
+
+    def clamp_part(self, max_force: float) -> None:
+        """Fix the part to the jaw mount where it is now, in the plane (a rigid grip; at most
+        ``max_force`` N) until :meth:`release_part`. Vertically it stays free: a fixed joint
+        held the part's height at the instant of clamping and pressed it into the table with
+        a hundred times its weight, and the friction stalled the gripper."""
+        c = self._check()
+        if self._part is None or self._clamp is not None:
+            return
+        mount = pb.getLinkState(
+            self._gripper, LINK_FLOAT, computeForwardKinematics=True, physicsClientId=c
+        )
+        part = pb.getBasePositionAndOrientation(self._part, physicsClientId=c)
+        inv = pb.invertTransform(mount[0], mount[1], physicsClientId=c)
+        rel_pos, rel_orn = pb.multiplyTransforms(*inv, *part, physicsClientId=c)
+        self._clamp = int(
+            pb.createConstraint(
+                self._gripper,
+                LINK_FLOAT,
+                self._part,
+                -1,
+                pb.JOINT_PRISMATIC,  # free to settle on the table (z), fixed in the plane
+                (0.0, 0.0, 1.0),
+                rel_pos,
+                (0.0, 0.0, 0.0),
+                parentFrameOrientation=rel_orn,
+                physicsClientId=c,
+            )
+        )
+        pb.changeConstraint(self._clamp, maxForce=max_force, physicsClientId=c)
+        # the clamp holds the part where the jaws squeezed it: their contacts, which would
+        # push it out of its small penetration against the clamp, are off meanwhile
+        for link in (LINK_JAW_A, LINK_JAW_B):
+            pb.setCollisionFilterPair(self._gripper, self._part, link, -1, 0, physicsClientId=c)
+
+    def release_part(self) -> None:
+        """Remove the grip of :meth:`clamp_part` (no-op without one)."""
+        if self._clamp is not None:
+            c = self._check()
+            pb.removeConstraint(self._clamp, physicsClientId=c)
+            self._clamp = None
+            if self._part is not None:
+                for link in (LINK_JAW_A, LINK_JAW_B):
+                    pb.setCollisionFilterPair(
+                        self._gripper, self._part, link, -1, 1, physicsClientId=c
+                    )
 
     def motor_velocity(self, link: int, velocity: float, *, force: float) -> None:
         """Drive one joint at ``velocity`` with at most ``force`` (force 0 = free joint)."""

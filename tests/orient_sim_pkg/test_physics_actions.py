@@ -213,9 +213,11 @@ def test_the_push_speeds_up_and_brakes_no_faster_than_the_gripper_acceleration()
         world.step = step  # type: ignore[method-assign]
     finally:
         sim.shutdown()
-    accel = np.abs(np.diff([0.0, *speeds])) / settings.time_step
-    assert max(speeds) <= settings.push_speed * 1.05
-    assert float(np.max(accel)) < 2.0 * settings.gripper_accel, float(np.max(accel))
+    working = world.physics  # the settings scaled to the rectangle (scaling.dynamics_for)
+    accel = np.abs(np.diff([0.0, *speeds])) / working.time_step
+    # 50 mm from the wrist the jaw has not reached the part: it moves at the approach speed
+    assert max(speeds) <= working.retract_speed * 1.05
+    assert float(np.max(accel)) < 2.0 * working.gripper_accel, float(np.max(accel))
 
 
 def test_retracting_with_the_part_in_the_jaws_does_not_turn_it(sim: FeederSim) -> None:
