@@ -49,47 +49,47 @@ gripper_executor:
 # simulated feeder cell (orient_sim_pkg feeder_sim); managed; the physical settings apply at the next reset
 feeder_sim:
   ros__parameters:
-    # physics time step [s]; 0.0002..0.005
+    # physics time step, 0.1 m part (× √(diameter/0.1 m)) [s]; 0.0002..0.005
     time_step: 0.002
     # constraint solver iterations; 10..1000
     solver_iterations: 100
-    # closing speed of each jaw [m/s]; 0.002..0.5
-    jaw_speed: 0.1
-    # closing speed once both jaws touch [m/s]; 0.001..0.5
+    # closing speed of each jaw, 0.1 m part (× √(d/0.1 m)) [m/s]; 0.002..0.5
+    jaw_speed: 0.3
+    # closing speed once both jaws touch, 0.1 m part (× √(d/0.1 m)) [m/s]; 0.001..0.5
     squeeze_speed: 0.02
-    # closing force of each jaw (equal) [N]; 0.5..50.0
+    # closing force of each jaw, for a part weighing 1 N (× weight) [N]; 0.5..50.0
     jaw_force: 10.0
-    # opening speed of each jaw [m/s]; 0.002..1.0
+    # opening speed of each jaw, 0.1 m part (× √(d/0.1 m)) [m/s]; 0.002..1.0
     open_speed: 0.5
-    # gripper speed when pushing [m/s]; 0.002..0.5
-    push_speed: 0.3
-    # gripper speed when retracting [m/s]; 0.002..1.0
+    # gripper speed when pushing, 0.1 m part (× √(d/0.1 m)) [m/s]; 0.002..0.5
+    push_speed: 0.15
+    # gripper speed when retracting, 0.1 m part (× √(d/0.1 m)) [m/s]; 0.002..1.0
     retract_speed: 0.5
     # push/retract acceleration [m/s^2]; 0.05..50.0
-    gripper_accel: 2.0
+    gripper_accel: 1.0
     # gripper rotation speed [rad/s]; 0.05..20.0
     rotate_speed: 2.0
     # part-jaw friction coefficient; 0.0..1.0
     jaw_friction: 0.0
     # part-table friction coefficient; 0.05..1.5
-    table_friction: 0.4
-    # extrusion height of the part [m]; 0.001..0.1
+    table_friction: 0.2
+    # extrusion height of the part [m]; 0.0002..0.1
     part_thickness: 0.01
     # density of the part [kg/m^3]; 10.0..20000.0
     part_density: 1200.0
-    # length of each jaw along its face [m]; 0.05..2.0
+    # length of each jaw along its face (at least 3 part diameters) [m]; 0.05..2.0
     jaw_length: 0.4
-    # free space beside the part, jaws open [m]; 0.001..0.2
+    # free space beside the part, jaws open, 0.1 m part (× d/0.1 m) [m]; 0.001..0.2
     jaw_clearance: 0.01
-    # max distance of a random placement [m]; 0.0..0.2
+    # max distance of a random placement, 0.1 m part (× d/0.1 m) [m]; 0.0..0.2
     random_offset: 0.015
     # push: half open gap + (this-1) diameters; 0.1..10.0
     push_diameters: 1.8
-    # window in which a squeeze must be still [s]; 0.05..5.0
+    # window in which a squeeze must be still, 0.1 m part (× √(d/0.1 m)) [s]; 0.05..5.0
     settle_time: 0.15
-    # gap change allowed in that window [m]; 1.0e-06..0.001
+    # gap drift allowed in that window, 0.1 m part (× d/0.1 m) [m]; 1.0e-06..0.001
     settle_gap_tol: 5.0e-05
-    # yaw change allowed in that window [rad]; 1.0e-05..0.05
+    # yaw drift allowed in that window [rad]; 1.0e-05..0.05
     settle_yaw_tol: 0.00087
     # simulated time limit of one action [s]; 1.0..600.0
     action_timeout: 30.0

@@ -48,6 +48,8 @@ CHECK_EVERY = 10
 FOLLOW_GAIN = 0.05
 FOLLOW_FORCE = 4.0
 """Share of jaw B's opening error to jaw A that :func:`_follow` corrects per step."""
+FREE_ACCEL = 4.0
+"""Acceleration of the gripper retracting with the part clamped, in ``gripper_accel``."""
 APPROACH_LOOKAHEAD = 1.0
 """How far (in jaw lengths) the push looks for the part ahead of the pushing jaw."""
 """Steps between part checks and settle samples."""
@@ -309,6 +311,7 @@ def _travel(
     target: float,
     speed: float,
     approach: float | None = None,
+    free_accel: float | None = None,
 ) -> ActionOutcome:
     """Move the push joint to ``target`` (m) on a trapezoidal profile: at most ``speed`` (m/s),
     accelerating and braking at ``gripper_accel`` (m/s²). An instant jump to full speed would
@@ -316,19 +319,24 @@ def _travel(
     step, 500 m/s², more than the grip) and turn the part.
 
     With ``approach`` (m/s), the pushing jaw A moves at up to that speed until it is about to
-    touch the part, braking at ``gripper_accel`` so that it meets the part at ``speed``."""
+    touch the part, braking so that it meets the part at ``speed``. ``free_accel`` (m/s²,
+    default ``gripper_accel``) replaces ``gripper_accel`` when nothing loose is touched (a
+    retract: the part is clamped). A faster approach of the push changed where parts near a
+    step of the push function went, so the push keeps ``gripper_accel`` throughout."""
     world, s = run.world, run.settings
     start = world.joint_positions()[LINK_PUSH]
     total = abs(target - start)
+    fast = s.gripper_accel if free_accel is None else free_accel
+    braking = fast
     while True:
         travelled = min(total, abs(world.joint_positions()[LINK_PUSH] - start))
-        ramp_up = math.sqrt(2.0 * s.gripper_accel * travelled) + s.gripper_accel * s.time_step
-        ramp_down = math.sqrt(2.0 * s.gripper_accel * (total - travelled))
+        ramp_up = math.sqrt(2.0 * fast * travelled) + fast * s.time_step
+        ramp_down = math.sqrt(2.0 * braking * (total - travelled))
         limit = speed
         if approach is not None:
             ahead = world.distance_to_part(LINK_JAW_A, APPROACH_LOOKAHEAD * s.jaw_length)
             if ahead > s.near_part:
-                limit = min(approach, math.sqrt(speed**2 + 2.0 * s.gripper_accel * ahead))
+                limit = min(approach, math.sqrt(speed**2 + 2.0 * fast * ahead))
             else:
                 approach = None  # in contact from here on: push at ``speed``
         velocity = max(1e-3, min(limit, ramp_up, ramp_down))
@@ -367,7 +375,7 @@ def retract(world: FeederWorld, monitor: StepMonitor | None = None) -> ActionOut
     _hold_jaws(world, s.hold_force)
     world.clamp_part(s.hold_force)
     try:
-        return _travel(run, 0.0, s.retract_speed)
+        return _travel(run, 0.0, s.retract_speed, free_accel=FREE_ACCEL * s.gripper_accel)
     finally:
         world.release_part()
 
