@@ -314,29 +314,43 @@ def main() -> int:
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--e2e", type=int, default=20, help="parts through orient-cell run")
     parser.add_argument("--e2e-trials", type=int, default=3)
+    parser.add_argument(
+        "--time-budget",
+        type=float,
+        default=0.0,
+        help="stop starting parts after this many seconds (0: none); reports the parts done",
+    )
     args = parser.parse_args()
 
     def log(text: str) -> None:
         print(text, file=sys.stderr, flush=True)
 
     parts = population(args.parts, args.seed)
-    infeasible = {p.name: r for p in parts if (r := feasibility(p)) is not None}
     t0 = time.monotonic()
     trials: list[dict[str, Any]] = []
     plan_errors: list[dict[str, Any]] = []
     jobs = [(p, args.poses, args.seed) for p in parts]
+    parts_done = 0
     with multiprocessing.get_context("spawn").Pool(args.workers) as pool:
-        for k, rows in enumerate(pool.imap_unordered(_run_part, jobs), start=1):
+        for k, rows in enumerate(pool.imap(_run_part, jobs), start=1):
             for r in rows:
                 (plan_errors if "plan_error" in r else trials).append(r)
+            parts_done = k
             if k % 10 == 0 or k == len(jobs):
                 done = len(trials)
                 log(f"{k}/{len(jobs)} parts, {done} trials, {done / (time.monotonic() - t0):.2f}/s")
+            if args.time_budget and time.monotonic() - t0 > args.time_budget:
+                log(f"time budget reached after {k} parts")
+                pool.terminate()
+                break
     elapsed = time.monotonic() - t0
+    parts = parts[:parts_done]
+    infeasible = {p.name: r for p in parts if (r := feasibility(p)) is not None}
     feasible = [t for t in trials if t["feasible"]]
     counted = [t for t in feasible if _counted(t)]
     summary: dict[str, Any] = {
         "parts": len(parts),
+        "parts_requested": args.parts,
         "seed": args.seed,
         "poses": args.poses,
         "workers": args.workers,
@@ -405,7 +419,10 @@ def main() -> int:
     )
     for name, reason in infeasible.items():
         print(f"  {name}: {reason}")
-    print(f"trials: {len(trials)} in {elapsed:.0f} s, {summary['trials_per_s']:.2f} trials/s")
+    print(
+        f"trials: {len(trials)} on {len(parts)} of {args.parts} parts in {elapsed:.0f} s, "
+        f"{summary['trials_per_s']:.2f} trials/s ({args.workers} workers)"
+    )
     for action, row in summary["four_step_plan"].items():
         print(
             f"4-step plan ({action}, {row['steps']} steps): wall {row['wall_s_mean']:.3f} s, "

@@ -66,8 +66,7 @@ reference part and twice a 10 mm one."""
 BETWEEN_JAWS_TOL = 0.001
 """Slack (m, reference) of the check that the centre of mass is between the jaw faces."""
 ERP = 0.4
-"""Error reduction of contacts and joints (pybullet's default 0.2 let a squeezed part sink
-into a jaw)."""
+"""Error reduction of contacts, joints and friction (pybullet's default is 0.2)."""
 
 
 @dataclass(frozen=True)
