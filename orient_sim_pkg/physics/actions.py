@@ -276,23 +276,29 @@ def close(world: FeederWorld, monitor: StepMonitor | None = None) -> ActionOutco
 def open_jaws(
     world: FeederWorld, open_half: float, monitor: StepMonitor | None = None
 ) -> ActionOutcome:
-    """Open both jaws to ``open_half`` (m each side), then centre the wrist on the jaws."""
+    """Open both jaws to ``open_half`` (m each side), then centre the wrist on the jaws.
+
+    The jaws first back off the part by ``near_part`` at ``squeeze_speed``, then open at
+    ``open_speed``: jaws leaving a pressed part at full opening speed in one step kicked it,
+    3–7° off the orientation the squeeze had left it in (1-step squeeze plans of population
+    parts: 25 of 102 trials off the prediction)."""
     s = world.physics
     run = _Run(world, monitor)
     world.balance_jaws()
     _hold_wrist(world)
     _lock_float(world)
-    for link in (LINK_JAW_A, LINK_JAW_B):
-        world.motor_position(
-            link, open_half, max_velocity=s.open_speed, force=world.physics.hold_force
-        )
-    while True:
-        fault = run.step()
-        if fault is not None:
-            return run.outcome(fault)
-        _, _, _, qa, qb = world.joint_positions()
-        if abs(qa - open_half) < s.position_tol and abs(qb - open_half) < s.position_tol:
-            break
+    _, _, _, qa0, _ = world.joint_positions()
+    release = min(open_half, qa0 + s.near_part)
+    for target, speed in ((release, s.squeeze_speed), (open_half, s.open_speed)):
+        for link in (LINK_JAW_A, LINK_JAW_B):
+            world.motor_position(link, target, max_velocity=speed, force=s.hold_force)
+        while True:
+            fault = run.step()
+            if fault is not None:
+                return run.outcome(fault)
+            _, _, _, qa, qb = world.joint_positions()
+            if abs(qa - target) < s.position_tol and abs(qb - target) < s.position_tol:
+                break
     recentre(world, open_half)
     return run.outcome(check_part(world))
 
