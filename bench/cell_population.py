@@ -185,7 +185,7 @@ def _figure(trials: list[dict[str, Any]], path: Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(10, 4.2))
+    fig, ax = plt.subplots(figsize=(10, 4.6))
     width = 0.2
     labels = list(CATEGORIES)
     series = [
@@ -209,10 +209,11 @@ def _figure(trials: list[dict[str, Any]], path: Path) -> None:
         ax.bar(xs, values, width, label=label, color=colour)
     ax.set_xticks(range(len(labels)), [c.replace("_", "-") for c in labels])
     ax.set_ylabel("trials within 2° of a prediction (%)")
-    ax.set_ylim(50, 101)
+    ax.set_ylim(0, 104)
     ax.axhline(99.0, color="grey", lw=0.8, ls="--")
-    ax.set_title(f"cell on {len({t['part'] for t in trials})} population parts, 3 poses each")
-    ax.legend(loc="lower left", fontsize=8, ncol=2)
+    parts = len({t["part"] for t in trials})
+    ax.set_title(f"full plans on {parts} population parts, 3 random poses each (dashed: 99 %)")
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), fontsize=8, ncol=4)
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
