@@ -226,18 +226,15 @@ class MissedPredictions(AssertionError):
     """Some trial of a feasible part did not end on a predicted orientation."""
 
 
-#: members whose trials miss on the physics of main at this commit (faults measured with the
-#: simulator alone over 5 seeds: convex-s0-i0000 tips on 5 of 5 squeezes, integer-s0-i0008 tips
-#: or leaves the jaws on 5 of 5 push-grasps, symmetric-s0-i0011 (2.5 mm thick, under the jaws'
-#: 2 mm lift plus contact) tips or leaves the jaws on 4 of 5; near_regular-s0-i0005's 9-step
-#: squeeze plan ran out of the executor's 5 s command timeout in a close). Issue 8 part 2 (the
-#: physics, branch issue-8a) is to make them land: then these marks fail as XPASS, remove them.
+#: members whose trials still miss on the physics of issue 8 (merged at 37d4153): on the
+#: physics before it, convex-s0-i0000 tipped on 5 of 5 squeezes, integer-s0-i0008 tipped or
+#: left the jaws on 5 of 5 push-grasps, symmetric-s0-i0011 faulted on 4 of 5 and
+#: near_regular-s0-i0005 ran out of a command timeout; with it, the first, third and fourth land
+#: (seen in one run of this test on merged main), and integer-s0-i0008's push-grasps still land
+#: off their prediction (no fault). Not strict: a lucky pair of trials must not fail the test.
 #: Only the prediction check is expected to fail: every other assertion holds for all members.
 PHYSICS_PENDING = {
-    "convex": True,
-    "integer": True,
-    "symmetric": False,  # 4 of 5 seeds fault: a lucky pair of trials must not fail the test
-    "near_regular": False,  # a wall-time timeout: strictness would make it flaky
+    "integer": False,
 }
 
 
@@ -250,7 +247,7 @@ def _category_params() -> list[Any]:
                 pytest.mark.xfail(
                     raises=MissedPredictions,
                     strict=PHYSICS_PENDING[category],
-                    reason="physics of issue 8 part 2 (branch issue-8a) not merged yet",
+                    reason="integer-s0-i0008 push-grasps land off prediction (issue 8 physics)",
                 )
             )
         params.append(pytest.param(category, marks=marks, id=category))
