@@ -226,15 +226,20 @@ class MissedPredictions(AssertionError):
     """Some trial of a feasible part did not end on a predicted orientation."""
 
 
-#: members whose trials still miss on the physics of issue 8 (merged at 37d4153): on the
-#: physics before it, convex-s0-i0000 tipped on 5 of 5 squeezes, integer-s0-i0008 tipped or
+#: members whose plans land less reliably than the rest on the physics of issue 8 (merged at
+#: 37d4153). Before it, convex-s0-i0000 tipped on 5 of 5 squeezes, integer-s0-i0008 tipped or
 #: left the jaws on 5 of 5 push-grasps, symmetric-s0-i0011 faulted on 4 of 5 and
-#: near_regular-s0-i0005 ran out of a command timeout; with it, the first, third and fourth land
-#: (seen in one run of this test on merged main), and integer-s0-i0008's push-grasps still land
-#: off their prediction (no fault). Not strict: a lucky pair of trials must not fail the test.
-#: Only the prediction check is expected to fail: every other assertion holds for all members.
+#: near_regular-s0-i0005 ran out of a command timeout. With it none faults, but
+#: bench/cell_population.py lands only 76-96 % of those categories' trials (README), and in one
+#: run of this test integer-s0-i0008's push-grasps landed off their prediction while the other
+#: three landed. Not strict: two trials of a category that lands 76 % of the time would make a
+#: strict mark flaky. Only the prediction check is expected to fail: every other assertion
+#: (causes named, faults categorised, the job going on, exit codes) holds for all members.
 PHYSICS_PENDING = {
+    "convex": False,
     "integer": False,
+    "symmetric": False,
+    "near_regular": False,
 }
 
 
@@ -247,7 +252,7 @@ def _category_params() -> list[Any]:
                 pytest.mark.xfail(
                     raises=MissedPredictions,
                     strict=PHYSICS_PENDING[category],
-                    reason="integer-s0-i0008 push-grasps land off prediction (issue 8 physics)",
+                    reason="plans of this category land 76-96 % of the time (issue 8 physics)",
                 )
             )
         params.append(pytest.param(category, marks=marks, id=category))
