@@ -2,7 +2,8 @@
 ``orient-validate``.
 
 Each instance is placed with :meth:`FeederSim.reset` (its own outline, centre of mass, friction
-and thickness; yaw and centre-of-mass position as drawn) and the plan is executed with the
+and thickness; yaw as drawn, the centre of mass at the drawn offset scaled to the part's size
+as the cell scales its ``random_offset``, :mod:`.physics.scaling`) and the plan is executed with the
 gripper ops the executor sends (``STEP_OPS``: rotate to α, then close, open for a squeeze; push,
 close, retract, open for a push-grasp). The final yaw is the part's ground truth after the last
 op. A fault ends the trial and names its miss (tipped, left the jaws, other fault).
@@ -22,11 +23,13 @@ import numpy as np
 from orient_msgs_json import STEP_OPS
 from orient_planner_pkg.validation.job import ValidationJob
 from orient_planner_pkg.validation.outcomes import CODE, FAULT_CAUSE, Cause, Outcomes, judge
-from orient_planner_pkg.validation.sampling import Instances
+from orient_planner_pkg.validation.sampling import PLACEMENT_OFFSET, Instances
 
 from .backend import ActionOutcome
 from .errors import SimError
 from .physics.feeder import FeederSim
+from .physics.part_body import part_body
+from .physics.scaling import dynamics_for
 from .physics.settings import SimSettings
 
 TWO_PI = 2.0 * math.pi
@@ -50,9 +53,6 @@ def preflight(job: ValidationJob) -> None:
         InvalidJobError: a setting is out of range, or the part is too large for the jaws.
     """
     from orient_planner_pkg.validation.errors import InvalidJobError
-    from orient_planner_pkg.validation.sampling import PLACEMENT_OFFSET
-
-    from .physics.part_body import part_body
 
     try:
         settings = job_settings(job)
@@ -60,8 +60,9 @@ def preflight(job: ValidationJob) -> None:
         body = part_body(nominal, thickness=settings.part_thickness, density=settings.part_density)
     except SimError as err:
         raise InvalidJobError(err.message, field=err.field) from err
+    d = dynamics_for(settings, body)
     k = job.part.metres_per_unit
-    reach = PLACEMENT_OFFSET + body.radius + (job.vertex_tolerance + job.com_tolerance) * k
+    reach = d.random_offset + body.radius + (job.vertex_tolerance + job.com_tolerance) * k
     if reach > settings.jaw_length / 2.0:
         raise InvalidJobError(
             f"the part reaches {reach:.3f} m from the wrist, beyond the jaws' half length "
@@ -126,7 +127,12 @@ def _trial(
     com = doc.center_of_mass_m() or (0.0, 0.0)  # given just above, so never the default
     yaw = float(inst.yaw[k])
     c, s = math.cos(yaw), math.sin(yaw)
-    target = inst.offset[k]
+    try:
+        body = part_body(doc, thickness=settings.part_thickness, density=settings.part_density)
+    except SimError:
+        return "fault", math.nan
+    # the drawn offset is for the reference part; the cell scales it like its own placements
+    target = inst.offset[k] * (dynamics_for(settings, body).random_offset / PLACEMENT_OFFSET)
     position = (
         float(target[0]) - (c * com[0] - s * com[1]),
         float(target[1]) - (s * com[0] + c * com[1]),

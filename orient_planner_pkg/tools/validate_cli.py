@@ -37,7 +37,7 @@ from ..validation import (
     job_for_plan,
     run_job,
 )
-from ..validation.job import DEFAULT_YAW_TOLERANCE
+from ..validation.job import CELL_TABLE_FRICTION, DEFAULT_YAW_TOLERANCE
 from .plan_cli import REFUSAL_CODES, _refusal_lines
 from .progress import ProgressBar
 
@@ -118,9 +118,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument(
         "--table-friction",
-        default="0.4",
+        default=f"{CELL_TABLE_FRICTION:g}",
         metavar="LO,HI",
-        help="table friction coefficient range (default 0.4)",
+        help=f"table friction coefficient range (default {CELL_TABLE_FRICTION:g}, the cell's)",
     )
     parser.add_argument(
         "--thickness",

@@ -24,6 +24,11 @@ MODES: tuple[Mode, ...] = ("physics", "math")
 HULL_MATCH_REL = 1e-6
 #: Default half-width (rad) by which a final yaw may miss the predicted set and still count.
 DEFAULT_YAW_TOLERANCE = math.radians(2.0)
+#: The simulated cell's table friction (``SimSettings.table_friction``; a test keeps them
+#: equal): the default of a job, whose physics mode runs the cell's own settings. The physics
+#: of issue 8 is tuned at it; at 0.4 squeezes stall short of the transfer function
+#: (docs/physics.md).
+CELL_TABLE_FRICTION = 0.2
 
 
 @dataclass(frozen=True)
@@ -69,7 +74,7 @@ class ValidationJob:
     vertex_tolerance: float = 0.0
     com_tolerance: float = 0.0
     jaw_friction: Span = Span(0.0, 0.0)
-    table_friction: Span = Span(0.4, 0.4)
+    table_friction: Span = Span(CELL_TABLE_FRICTION, CELL_TABLE_FRICTION)
     thickness: float = 0.01
     yaw_tolerance: float = DEFAULT_YAW_TOLERANCE
     samples: int = 1000

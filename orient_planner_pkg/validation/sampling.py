@@ -30,8 +30,9 @@ FloatArray = NDArray[np.float64]
 TWO_PI = 2.0 * math.pi
 #: Attempts per sample before it is skipped.
 MAX_DRAWS = 20
-#: Radius (m) of the disc about the wrist the centre of mass is placed in (the simulator's
-#: default ``random_offset``).
+#: Radius (m) of the disc about the wrist the centre of mass is placed in, for a part 0.1 m
+#: across (the simulator's default ``random_offset``; physics mode scales it to the part's size
+#: as the cell does).
 PLACEMENT_OFFSET = 0.015
 
 

@@ -196,7 +196,8 @@ def test_a_part_too_large_for_the_jaws_is_refused_before_any_trial(tmp_path: Pat
     big.write_text(json.dumps({"vertices": [[0, 0], [400, 0], [400, 200], [0, 200]]}))
     done = run(str(big), "--samples", "10")
     assert done.returncode == 2
-    assert done.stderr.startswith("error: the part reaches 0.239 m from the wrist")
+    # 0.067 m placement (0.015 m scaled to its 447 mm diameter) + 0.224 m radius
+    assert done.stderr.startswith("error: the part reaches 0.291 m from the wrist")
 
 
 def test_the_ray_backend_starts_ray_here_and_gives_the_local_digest() -> None:
