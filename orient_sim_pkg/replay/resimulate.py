@@ -35,7 +35,7 @@ class SimulatedAction:
     finished), the fault text (None: none), the part yaw (rad in [0, 2π)) and gap (m) after,
     and ``width`` (m): the drawing's extent across the jaws at that yaw and jaw angle, the gap
     a gripper would read with the jaws on the part (the simulator's own gap is wider by its
-    collision margins, about 1.9 mm)."""
+    collision margins, about 0.96 mm)."""
 
     index: int
     state: GripperState | None

@@ -92,19 +92,22 @@ def test_the_sample_bag_resimulates_to_every_recorded_final_yaw_within_0_05_degr
 # -- a changed setting ----------------------------------------------------------------------
 
 
-def test_a_higher_jaw_friction_is_found_at_the_first_squeeze_it_changes() -> None:
-    run = replay(str(SAMPLE), "--resimulate", "--trial", "3", "--set", "jaw_friction=0.3", "--json")
+def test_a_higher_jaw_friction_is_found_at_the_first_action_it_changes() -> None:
+    run = replay(str(SAMPLE), "--resimulate", "--trial", "2", "--set", "jaw_friction=0.3", "--json")
     assert run.returncode == 1, run.stderr  # a divergence was found
     (trial,) = report_of(run)["trials"]
-    assert trial["trial"] == 3 and trial["settings"]["jaw_friction"] == 0.3
+    assert trial["trial"] == 2 and trial["settings"]["jaw_friction"] == 0.3
     found = trial["first_divergence"]
     steps = trial["steps"]
     # the first action whose yaw differs by more than the threshold (0.5°), and nothing before
     first = next(s for s in steps if s["yaw_difference_deg"] > 0.5)
     assert found["action"] == first["action"] and found["by_deg"] == first["yaw_difference_deg"]
     assert all(s["yaw_difference_deg"] <= 0.5 for s in steps[: first["action"] - 1])
-    # friction acts only where the jaws touch the part: this trial's first squeeze (#34)
-    assert found["label"] == "#34 close" and found["by_deg"] > 5.0
+    # friction acts only where the jaws touch the part. This trial's first push and squeeze
+    # (#17, #18) leave the part on a flat that friction does not move; its second push (#21)
+    # slides the part along the pushing jaw, and there friction turns it less
+    assert [s["label"] for s in steps[:2]] == ["#17 push", "#18 close"]
+    assert found["label"] == "#21 push" and found["by_deg"] > 5.0
 
 
 def test_a_fault_in_the_recording_only_is_the_divergence_and_a_resent_angle_is_one_action(
@@ -130,7 +133,7 @@ def test_a_fault_in_the_recording_only_is_the_divergence_and_a_resent_angle_is_o
 
 def test_a_hardware_bag_is_held_against_the_gaps_the_model_predicts(tmp_path: Path) -> None:
     # the "hardware" is the simulator with its topics taken away: its jaws stop at the part's
-    # collision margins, about 1.9 mm wider than the drawing, which is what the report shows
+    # collision margins, about 0.96 mm wider than the drawing, which is what the report shows
     bag = hardware_copy(tmp_path / "hardware.mcap")
     sample_trial = recorded_trials(read_bag(SAMPLE)).trials[0]
     assert sample_trial.initial_yaw is not None
@@ -149,7 +152,7 @@ def test_a_hardware_bag_is_held_against_the_gaps_the_model_predicts(tmp_path: Pa
         assert close["difference_mm"] == pytest.approx(
             close["predicted_gap_mm"] - close["recorded_gap_mm"]
         )
-    assert all(-2.3 < d < -1.4 for d in differences), differences
+    assert all(-1.2 < d < -0.7 for d in differences), differences
     assert max(differences) - min(differences) < 0.1  # one offset: the same part, every close
     found = trial["first_divergence"]
     assert found["action"] == 2 and found["by_mm"] == differences[0] and found["by_deg"] is None
@@ -158,7 +161,7 @@ def test_a_hardware_bag_is_held_against_the_gaps_the_model_predicts(tmp_path: Pa
 def test_a_sweep_of_initial_yaws_ranks_them_by_how_well_the_gaps_match(tmp_path: Path) -> None:
     bag = hardware_copy(tmp_path / "hardware.mcap")
     run = replay(str(bag), "--resimulate", "--trial", "3", "--sweep", "3", "--json")
-    assert run.returncode == 1, run.stderr  # the 1.9 mm offset, as above
+    assert run.returncode == 1, run.stderr  # the 0.96 mm offset, as above
     (trial,) = report_of(run)["trials"]
     sweep = trial["sweep"]
     assert [round(p["initial_yaw_deg"]) for p in sweep] == [0, 120, 240]
@@ -185,9 +188,9 @@ def test_a_part_larger_than_its_drawing_shows_at_the_first_close(tmp_path: Path)
     assert run.returncode == 1, run.stderr
     (trial,) = report_of(run)["trials"]
     closes = trial["gaps_after_close"]
-    # 10% wider than the recorded part everywhere (less the simulator's 1.9 mm margin)
+    # 10% wider than the recorded part everywhere (less the simulator's 0.96 mm margin)
     for close in closes:
-        expected = 0.1 * (close["recorded_gap_mm"] - 1.85) - 1.85
+        expected = 0.1 * (close["recorded_gap_mm"] - 0.96) - 0.96
         assert close["difference_mm"] == pytest.approx(expected, abs=0.6)
     assert trial["first_divergence"]["action"] == 2 and trial["first_divergence"]["by_mm"] > 5.0
 
