@@ -103,26 +103,44 @@ def hostile_files(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
     return files
 
 
+#: Runs the tool as its own child and writes that child's peak RSS (KiB) to argv[1]. The tool
+#: is not started from pytest itself: a child forked from a process keeps that process's
+#: high-water RSS in its own ``ru_maxrss`` (Linux carries it over the exec), so late in a full
+#: run every child of pytest "peaked" at pytest's own 400+ MB. Forked from this small Python,
+#: the number is the tool's.
+_MEASURER = (
+    "import resource, subprocess, sys\n"
+    "code = subprocess.call(sys.argv[2:])\n"
+    "peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss\n"
+    "open(sys.argv[1], 'w').write(str(peak))\n"
+    "sys.exit(code if code >= 0 else 128 - code)\n"
+)
+
+
 def _run_measured(argv: list[str], env: dict[str, str]) -> tuple[int, str, float, float]:
-    """Exit code, stderr, seconds and peak RSS (MB), the child reaped with ``os.wait4``."""
+    """Exit code, stderr, seconds and peak RSS (MB) of the tool run in its own session."""
     t0 = time.monotonic()
-    err_path = Path(os.environ.get("TMPDIR", "/tmp")) / f"hostile-{os.getpid()}-{time.time_ns()}"
+    stem = Path(os.environ.get("TMPDIR", "/tmp")) / f"hostile-{os.getpid()}-{time.time_ns()}"
+    err_path, rss_path = stem.with_suffix(".err"), stem.with_suffix(".rss")
     with err_path.open("wb") as err_file:
-        proc = subprocess.Popen(argv, env=env, stdout=subprocess.DEVNULL, stderr=err_file)
-        deadline = t0 + TIME_LIMIT_S
-        while True:
-            pid, status, usage = os.wait4(proc.pid, os.WNOHANG)
-            if pid:
-                break
-            if time.monotonic() > deadline:
-                proc.kill()
-                os.wait4(proc.pid, 0)
-                pytest.fail(f"{argv[0]} did not finish within {TIME_LIMIT_S} s")
-            time.sleep(0.02)
-    proc.returncode = os.waitstatus_to_exitcode(status)
+        proc = subprocess.Popen(
+            [sys.executable, "-c", _MEASURER, str(rss_path), *argv],
+            env=env,
+            stdout=subprocess.DEVNULL,
+            stderr=err_file,
+            start_new_session=True,
+        )
+        try:
+            proc.wait(timeout=TIME_LIMIT_S)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, 9)
+            proc.wait()
+            pytest.fail(f"{argv[0]} did not finish within {TIME_LIMIT_S} s")
     text = err_path.read_text(errors="replace")
     err_path.unlink()
-    return proc.returncode, text, time.monotonic() - t0, usage.ru_maxrss / 1024
+    peak_kib = float(rss_path.read_text())
+    rss_path.unlink()
+    return proc.returncode, text, time.monotonic() - t0, peak_kib / 1024
 
 
 @pytest.mark.parametrize("tool", ["orient-bag", "orient-replay"])
