@@ -40,7 +40,9 @@ RECORDER_CHILD = "recorder"
 #: of one participant by another can take ~3 s here, so a job must not start earlier)
 CELL_TOPICS = (
     *(t.name for t in graph.CELL_TOPICS),
-    graph.service_event_topic(graph.PLAN),
+    # the introspected services: a trial's placement and execution are only in the bag if the
+    # recorder subscribed to their events before the first reset (they are volatile)
+    *(graph.service_event_topic(s) for s in (graph.PLAN, graph.RESET, graph.EXECUTE)),
 )
 
 
