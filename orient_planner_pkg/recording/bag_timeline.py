@@ -309,6 +309,24 @@ def _message_events(
     return events, poses
 
 
+def trial_markers(
+    bag: Bag,
+    decoders: Decoders,
+    resets: list[ServiceCall],
+    executes: list[ServiceCall],
+    plans: list[ServiceCall],
+) -> list[int]:
+    """Log times (ns), sorted, at which the trials of ``bag`` start: its recorded resets, else
+    its execute requests, else the executor's execution starts, else its plan requests; empty
+    when it has none of them. The timeline and re-simulation both cut trials here."""
+    return sorted(
+        [c.request_time_ns for c in resets]
+        or [c.request_time_ns for c in executes]
+        or execution_starts(bag, decoders)
+        or [c.request_time_ns for c in plans]
+    )
+
+
 def execution_starts(bag: Bag, decoders: Decoders) -> list[int]:
     """Log times (ns) at which the executor starts an execution: its status says ``starting``,
     or names a new ``request_id``, or its step falls back to 0."""
@@ -361,12 +379,7 @@ def build_timeline(bag: Bag, decoders: Decoders | None = None) -> list[Trial]:
     resets = _calls(bag, graph.RESET.name, dec)
     executes = _calls(bag, graph.EXECUTE.name, dec)
     plans = _calls(bag, graph.PLAN.name, dec)
-    markers = sorted(
-        [c.request_time_ns for c in resets]
-        or [c.request_time_ns for c in executes]
-        or execution_starts(bag, dec)
-        or [c.request_time_ns for c in plans]
-    )
+    markers = trial_markers(bag, dec, resets, executes, plans)
     setup = not markers or markers[0] > t0
     bounds = [t0, *markers] if setup else markers
     last_predicted: tuple[float, ...] = ()

@@ -38,8 +38,8 @@ from orient_msgs_json import (
 )
 from orient_planner_pkg.recording.bag_reader import Bag, Decoders, RawMessage
 from orient_planner_pkg.recording.bag_timeline import (
-    execution_starts,
     read_document,
+    trial_markers,
     yaw_of_quaternion,
 )
 from orient_planner_pkg.recording.errors import RecordingError
@@ -197,13 +197,7 @@ def recorded_trials(bag: Bag, decoders: Decoders | None = None) -> RecordedBag:
     resets = _calls(bag, graph.RESET.name, dec)
     executes = _calls(bag, graph.EXECUTE.name, dec)
     plans = _calls(bag, graph.PLAN.name, dec)
-    starts = sorted(
-        [c.request_time_ns for c in resets]
-        or [c.request_time_ns for c in executes]
-        or execution_starts(bag, dec)
-        or [c.request_time_ns for c in plans]
-        or [bag.start_ns]
-    )
+    starts = trial_markers(bag, dec, resets, executes, plans) or [bag.start_ns]
     states = [
         (raw.log_time_ns, s)
         for raw in bag.select([graph.GRIPPER_STATE.name])
